@@ -84,14 +84,28 @@ notebooks: $(STAMP)
 test: unit nbval
 
 unit: $(STAMP)
-	$(BIN)/python -m pytest -q -p no:cacheprovider --doctest-modules backpack tests --ignore=tests/browser
+	$(BIN)/python -m pytest -q -p no:cacheprovider --doctest-modules backpack tests --ignore=tests/browser \
+	  --ignore=tests/figures_regression.py
+
+# nbval and the figure regression test run twice: under this machine's own numpy SIMD
+# and OpenBLAS kernels, and under an emulation of a CPU one generation older (for
+# example AVX2 and Haswell kernels on an AVX-512 machine; tests/numerical_environments.py).
+# Each nbval pass writes the figures into build/figures/, which the figure test then
+# compares with figures/: data within each figure's stated tolerance, files byte for byte.
+NUMENV = $(BIN)/python tests/numerical_environments.py
 
 nbval: $(STAMP)
 ifeq ($(NOTEBOOKS),)
 	@echo "no notebooks yet: no notebook checks"
 else
-	cd notebooks && ../$(BIN)/python -m pytest -q -p no:cacheprovider --nbval \
-	  --nbval-sanitize-with ../tests/sanitize.cfg $(notdir $(NOTEBOOKS))
+	@set -e; for assign in "" "$$($(NUMENV) alternative)"; do \
+	  echo "== numerical environment: $${assign:-this machine's own}: $$(env $$assign $(NUMENV) describe)"; \
+	  rm -rf $(BUILD)/figures; mkdir -p $(BUILD)/figures; \
+	  (cd notebooks && env $$assign ../$(BIN)/python -m pytest -q -p no:cacheprovider --nbval \
+	    --nbval-sanitize-with ../tests/sanitize.cfg $(notdir $(NOTEBOOKS))); \
+	  env $$assign $(BIN)/python -m pytest -q -p no:cacheprovider tests/figures_regression.py \
+	    --figures-dir $(BUILD)/figures; \
+	done
 endif
 
 lab: $(STAMP)

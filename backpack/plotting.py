@@ -18,6 +18,8 @@ from pathlib import Path
 import matplotlib as mpl
 import numpy as np
 
+from .resolution import column_text
+
 MM = 1 / 25.4
 #: figure widths in inches: one journal column and the full page width
 SINGLE_COLUMN = 85 * MM
@@ -121,16 +123,16 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
 
 
 def write_csv(path, data: dict) -> None:
-    """Columns of equal length to CSV, numbers to 10 significant digits."""
+    """Columns of equal length to CSV, each at the resolution of `backpack.resolution.column_text`."""
     columns = {key: np.asarray(value).ravel() for key, value in data.items()}
     lengths = {key: col.size for key, col in columns.items()}
     if len(set(lengths.values())) != 1:
         raise ValueError(f"`data` columns must have equal lengths, got {lengths}")
+    text = [column_text(col) for col in columns.values()]
     with open(path, "w", newline="") as fh:
         writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(columns)
-        for row in zip(*columns.values()):
-            writer.writerow(f"{x:.10g}" if isinstance(x, (float, np.floating)) else x for x in row)
+        writer.writerows(zip(*text))
 
 
 def family_plot(t, curves: dict, ylabel: str, letter: str, legend_title: str | None = None,

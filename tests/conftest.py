@@ -68,3 +68,32 @@ def _free_closed_form(m, c, k, u0, v0, t):
 def free_closed_form():
     """`_free_closed_form(m, c, k, u0, v0, t)`: an independent free response for checks."""
     return _free_closed_form
+
+
+def pytest_addoption(parser):
+    parser.addoption("--figures-dir", default=None,
+                     help="folder of freshly written figures for tests/figures_regression.py")
+
+
+def pytest_report_header(config):
+    import platform
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from numerical_environments import describe
+
+    level = ("byte-identical files and data within tolerance"
+             if platform.machine() in ("x86_64", "AMD64") else "data within the stated tolerances only")
+    return [f"numerical environment: {describe()}", f"figures checked for: {level} ({platform.machine()})"]
+
+
+@pytest.fixture
+def figures_dir(request):
+    """The folder `--figures-dir` names: figures a run just wrote, to compare with `figures/`."""
+    from pathlib import Path
+
+    option = request.config.getoption("--figures-dir")
+    if option is None:
+        pytest.fail("give --figures-dir: the folder of freshly written figures")
+    return Path(option).resolve()

@@ -1,0 +1,97 @@
+"""Numbers as text at a resolution far above floating-point round-off.
+
+Every file the compendium commits (a figure's CSV, a trunk signal) must be the
+same on any x86-64 CPU, yet two CPUs whose SIMD or BLAS kernels differ compute
+floats that differ in their last bits. `column_text` prints a column of numbers
+with its last digit far above that noise; `backpack.plotting.write_csv` and the
+trunk-signal writer use it, and the figure regression test reads the same rule
+back when it compares figure data.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: significant decimal digits kept, relative to each column's scale
+CSV_DIGITS = 7
+#: a positive (or negative) column spanning more than this ratio is log-scale data
+LOG_SPAN = 1e3
+
+
+def column_text(values, digits: int = CSV_DIGITS) -> list[str]:
+    """Numbers of one CSV column as text, at a resolution far above round-off.
+
+    Two runs of the same code on CPUs with other SIMD or BLAS kernels differ in
+    the last bits of a float (relative 1e-16 per operation, about 1e-13 after
+    a few thousand RK4 steps). Printing 10 or more significant digits exposes
+    that; `digits` = 7 keeps it some six orders of magnitude below the last
+    printed digit, so the file is the same on every x86-64 CPU unless a value
+    lies within round-off of a rounding boundary (odds of order 1e-7 a value).
+
+    * A column of linear-scale data is printed to a fixed number of decimals:
+      its last digit is ``10**-(digits - 1)`` of the column's largest
+      magnitude. A value that is zero up to round-off (a curve crossing zero)
+      therefore prints as ``0`` instead of as a round-off-sized number.
+    * A column of one sign spanning more than three decades (errors, settling
+      times on a log axis) keeps `digits` significant digits per value, which
+      is safe there because no value is near zero.
+    * Integers, text and non-finite values (``nan`` marks a masked point) are
+      written as they are.
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+    digits : int
+        Significant digits relative to the column's scale.
+
+    Returns
+    -------
+    list of str, length n
+
+    Examples
+    --------
+    >>> column_text([0.0, 1e-17, -0.5, 1.0 / 3.0])
+    ['0', '0', '-0.5000000', '0.3333333']
+    >>> column_text([1e-9, 2.5e-3, 0.1234567891])
+    ['1e-09', '0.0025', '0.1234568']
+    """
+    col = np.asarray(values).ravel()
+    if col.dtype.kind not in "fc":
+        return [str(x) for x in col.tolist()]
+    col = col.real.astype(float)
+    scale = column_scale(col)
+    if scale == 0.0:
+        return ["0" if x == 0.0 else str(x) for x in col.tolist()]
+    if log_scale(col):
+        return [f"{x:.{digits}g}" for x in col.tolist()]
+    decimals = digits - 1 - int(np.floor(np.log10(scale)))
+    rounded = np.round(col, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
+    places = max(decimals, 0)
+    return ["0" if x == 0.0 else (f"{x:.{places}f}" if np.isfinite(x) else str(x))
+            for x in rounded.tolist()]
+
+
+def column_scale(values) -> float:
+    """The largest finite magnitude in `values` (0.0 if there is none)."""
+    col = np.asarray(values, float).ravel()
+    finite = np.abs(col[np.isfinite(col)])
+    return float(finite.max()) if finite.size else 0.0
+
+
+def log_scale(values) -> bool:
+    """True if the finite values share one sign and span more than `LOG_SPAN`.
+
+    Such a column (errors, settling times, anything drawn on a log axis) is
+    written and compared value by value, relative to each value; any other
+    column relative to its largest magnitude.
+
+    Examples
+    --------
+    >>> log_scale([1e-9, 1e-3, 0.5]), log_scale([-1.0, 0.0, 2.0]), log_scale([0.0, 1e-9, 1.0])
+    (True, False, True)
+    """
+    col = np.asarray(values, float).ravel()
+    finite = col[np.isfinite(col)]
+    nonzero = np.abs(finite[finite != 0.0])
+    if nonzero.size == 0 or not (np.all(finite >= 0.0) or np.all(finite <= 0.0)):
+        return False
+    return bool(nonzero.max() > LOG_SPAN * nonzero.min())

@@ -1,0 +1,145 @@
+"""Figure regression: the figure data a run just wrote against the committed `figures/`.
+
+nbval compares the notebooks' text outputs, never their images, so a change that
+moves a curve would pass it. This module compares each figure's data, its CSV,
+with the committed `figures/*.csv`, numerically and with a tolerance per figure
+(`TOLERANCES`, each with its reason); on x86-64, where the pinned wheels give
+identical files on every CPU, it also requires the PNG, PDF and CSV files to be
+byte-identical to the committed ones.
+
+Run it after something has written the figures (``make test`` runs it after
+each nbval pass, whose notebook runs write into ``build/figures/``)::
+
+    pytest tests/figures_regression.py --figures-dir build/figures
+
+`compare_figure` is also used directly by the tests of this module.
+"""
+from __future__ import annotations
+
+import csv
+import platform
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from backpack.resolution import CSV_DIGITS, column_scale, log_scale
+
+ROOT = Path(__file__).resolve().parents[1]
+COMMITTED = ROOT / "figures"
+#: where byte identity is guaranteed: the pinned wheels on any CPU of this architecture
+BYTE_IDENTICAL_MACHINES = ("x86_64", "AMD64")
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """|new - committed| <= units * 10**-(CSV_DIGITS - 1) * scale, with a reason.
+
+    The scale is the column's largest magnitude for linear data, and the value
+    itself for log-scale data (see `backpack.resolution`), so `units` counts
+    units in the last digit a CSV keeps.
+    """
+
+    units: float
+    why: str
+
+    def bound(self, committed: np.ndarray) -> np.ndarray:
+        last_digit = 10.0 ** -(CSV_DIGITS - 1)
+        scale = np.abs(committed) if log_scale(committed) else column_scale(committed)
+        return self.units * last_digit * scale
+
+
+#: two values equal up to round-off may round to neighbouring last digits (1 unit);
+#: another architecture's libm (a few ulps per call, amplified by a few thousand
+#: integration steps to ~1e-13 relative) adds far less than a second unit
+ROUNDING = "1 unit of rounding between values equal up to round-off, 1 unit of margin for another libm"
+
+TOLERANCES = {
+    "verification_methods": Tolerance(2, "four solutions of one linear ODE, no thresholds: " + ROUNDING),
+    "verification_rk4_order": Tolerance(2, "RK4 errors are truncation errors (>= 1e-9), far above round-off: " + ROUNDING),
+    "verification_fourier_series": Tolerance(2, "closed-form partial sums: " + ROUNDING),
+    "figure2a_displacement": Tolerance(2, "RK4 trajectories, 2000 steps: " + ROUNDING),
+    "figure2b_displacement": Tolerance(2, "RK4 trajectories, 2000 steps: " + ROUNDING),
+    "figure3a_velocity": Tolerance(2, "RK4 trajectories, 2000 steps: " + ROUNDING),
+    "figure3b_velocity": Tolerance(2, "RK4 trajectories, 2000 steps: " + ROUNDING),
+    "stability_decay": Tolerance(2, "transients and their closed-form envelopes: " + ROUNDING),
+    "stability_design_map": Tolerance(2, "closed forms on a grid, no grid point at critical damping: " + ROUNDING),
+    "stability_settling_vs_zeta": Tolerance(2, "settling times interpolated at a band crossing, whose slope is far from 0: " + ROUNDING),
+    "stability_pareto": Tolerance(2, "front membership is decided by strict comparisons, never near a tie: " + ROUNDING),
+    "stability_criterion_region": Tolerance(2, "closed forms on a grid: " + ROUNDING),
+    "walking_response": Tolerance(2, "RK4 and closed-form responses to a harmonic trunk: " + ROUNDING),
+    "walking_transmissibility": Tolerance(2, "closed-form gains: " + ROUNDING),
+    "walking_speed": Tolerance(2, "closed-form gains along the gait law: " + ROUNDING),
+    "walking_cubic": Tolerance(2, "cubic suspension by RK4 and DOP853, peaks of settled records: " + ROUNDING),
+    "walking_sampled": Tolerance(2, "a spline through a sampled signal, then RK4: " + ROUNDING),
+    "walking_synthetic_trunk": Tolerance(2, "sampled sinusoids: " + ROUNDING),
+    "explorer_snapshot": Tolerance(2, "one RK4 run and its closed-form parts: " + ROUNDING),
+}
+
+
+def read_figure_csv(path: Path):
+    """Header, then the numeric body of a figure CSV (comment lines skipped)."""
+    with open(path, newline="") as fh:
+        rows = [row for row in csv.reader(fh) if row and not row[0].startswith("#")]
+    header, body = rows[0], rows[1:]
+    return header, np.array(body, dtype=float).reshape(len(body), len(header))
+
+
+def compare_figure(name: str, committed: Path, candidate: Path, tolerance: Tolerance) -> list[str]:
+    """Every way `candidate`'s data differ from `committed`'s beyond `tolerance`, as sentences."""
+    old_header, old = read_figure_csv(committed)
+    new_header, new = read_figure_csv(candidate)
+    if new_header != old_header:
+        return [f"{name}: columns changed from {old_header} to {new_header}"]
+    if new.shape != old.shape:
+        return [f"{name}: {new.shape[0]} rows instead of {old.shape[0]}"]
+    problems = []
+    for j, column in enumerate(old_header):
+        a, b = old[:, j], new[:, j]
+        if not np.array_equal(np.isnan(a), np.isnan(b)):
+            problems.append(f"{name}: column {column!r} has NaN (masked points) in other rows")
+            continue
+        finite = np.isfinite(a)
+        excess = np.abs(b - a)[finite] - tolerance.bound(a)[finite]
+        if excess.size and excess.max() > 0.0:
+            i = int(np.flatnonzero(finite)[np.argmax(excess)])
+            problems.append(
+                f"{name}: column {column!r} differs by up to {abs(b[i] - a[i]):.3g} (row {i + 2} of the CSV: "
+                f"{a[i]:.7g} committed, {b[i]:.7g} now; tolerance {tolerance.bound(a)[i]:.3g}, "
+                f"{tolerance.units:g} units in the last digit: {tolerance.why})")
+    return problems
+
+
+def _committed_names():
+    return sorted(p.stem for p in COMMITTED.glob("*.csv"))
+
+
+def test_every_figure_has_a_tolerance():
+    missing = sorted(set(_committed_names()) - set(TOLERANCES))
+    stale = sorted(set(TOLERANCES) - set(_committed_names()))
+    assert not missing, f"figures without a stated tolerance: {missing}"
+    assert not stale, f"tolerances for figures that no longer exist: {stale}"
+
+
+@pytest.mark.parametrize("name", _committed_names())
+def test_figure_data_match_the_committed_figures(name, figures_dir):
+    candidate = figures_dir / f"{name}.csv"
+    assert candidate.exists(), f"{candidate} was not written: the run that should write it did not"
+    problems = compare_figure(name, COMMITTED / f"{name}.csv", candidate, TOLERANCES[name])
+    assert not problems, "\n".join(problems)
+
+
+def _committed_files():
+    return sorted(p.name for p in COMMITTED.iterdir() if p.suffix in (".png", ".pdf", ".csv"))
+
+
+@pytest.mark.parametrize("filename", _committed_files())
+def test_figure_files_are_byte_identical(filename, figures_dir):
+    if platform.machine() not in BYTE_IDENTICAL_MACHINES:
+        # another architecture: its own libm and kernels; the data test above is the check there
+        pytest.xfail(f"byte identity is guaranteed on x86-64 only, this is {platform.machine()}")
+    candidate = figures_dir / filename
+    assert candidate.exists(), f"{candidate} was not written"
+    assert candidate.read_bytes() == (COMMITTED / filename).read_bytes(), (
+        f"{filename} differs from the committed file byte for byte")

@@ -1,0 +1,86 @@
+"""The numerical environments under which `make test` checks the committed outputs.
+
+numpy picks SIMD kernels at run time from the CPU's features, and the OpenBLAS it
+bundles picks a kernel family for the CPU: two x86-64 machines can therefore run
+the same pinned wheels through different code and differ in the last bits of a
+float. Both choices can be forced from the environment, which emulates another
+CPU on this one:
+
+* ``NPY_DISABLE_CPU_FEATURES`` turns off numpy's dispatch targets (numpy 2.4
+  names: ``X86_V4`` is the AVX-512 group, ``X86_V3`` AVX2; ``numpy.show_runtime()``
+  lists them);
+* ``OPENBLAS_CORETYPE`` makes OpenBLAS use another kernel family (``Haswell``
+  for AVX2, ``Sandybridge`` for AVX).
+
+``python tests/numerical_environments.py alternative`` prints the assignments of
+an environment one CPU generation below this machine's (every numpy target above
+the next-lower one disabled, OpenBLAS on the matching older kernels);
+``python tests/numerical_environments.py describe`` prints what the current
+process runs on.
+"""
+from __future__ import annotations
+
+import ctypes
+import glob
+import os
+import sys
+
+#: numpy dispatch groups from newest to oldest, with the OpenBLAS kernel of that generation
+GENERATIONS = (("X86_V4", "SkylakeX"), ("X86_V3", "Haswell"), ("X86_V2", "Sandybridge"))
+
+
+def _numpy_features():
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+    return list(__cpu_dispatch__), {name for name, on in __cpu_features__.items() if on}
+
+
+def openblas_core() -> str:
+    """The kernel family numpy's bundled OpenBLAS runs on (its ``*_get_corename``)."""
+    import numpy
+    libs = glob.glob(os.path.join(os.path.dirname(numpy.__file__) + ".libs", "libscipy_openblas*.so*"))
+    for path in libs:
+        lib = ctypes.CDLL(path)
+        for symbol in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename", "openblas_get_corename"):
+            fn = getattr(lib, symbol, None)
+            if fn is not None:
+                fn.restype = ctypes.c_char_p
+                return fn().decode()
+    return "unknown"
+
+
+def describe() -> str:
+    """One line: numpy's enabled dispatch targets and OpenBLAS's kernel family."""
+    dispatch, enabled = _numpy_features()
+    active = [name for name in dispatch if name in enabled] or ["baseline only"]
+    disabled = os.environ.get("NPY_DISABLE_CPU_FEATURES", "")
+    forced = os.environ.get("OPENBLAS_CORETYPE", "")
+    return (f"numpy SIMD targets: {' '.join(active)}"
+            + (f" (disabled: {disabled})" if disabled else "")
+            + f"; OpenBLAS kernels: {openblas_core()}"
+            + (" (forced by OPENBLAS_CORETYPE)" if forced else ""))
+
+
+def alternative() -> str:
+    """Assignments for an environment one CPU generation below this machine's."""
+    dispatch, enabled = _numpy_features()
+    # what an outer environment already disabled is still this CPU's
+    enabled |= set(os.environ.get("NPY_DISABLE_CPU_FEATURES", "").replace(",", " ").split())
+    for i, (group, _) in enumerate(GENERATIONS[:-1]):
+        if group in enabled:
+            lower_group, lower_core = GENERATIONS[i + 1]
+            # everything dispatched above the lower group, e.g. AVX512_ICL beside X86_V4
+            start = dispatch.index(lower_group) + 1 if lower_group in dispatch else 0
+            off = [name for name in dispatch[start:] if name in enabled]
+            # commas, not spaces: the assignment survives word splitting in make and sh
+            return f"NPY_DISABLE_CPU_FEATURES={','.join(off)} OPENBLAS_CORETYPE={lower_core}"
+    raise SystemExit("this CPU has no numpy dispatch target above the baseline: no lower generation to emulate")
+
+
+if __name__ == "__main__":
+    command = sys.argv[1] if len(sys.argv) > 1 else "describe"
+    if command == "alternative":
+        print(alternative())
+    elif command == "describe":
+        print(describe())
+    else:
+        raise SystemExit("usage: python tests/numerical_environments.py [describe|alternative]")
