@@ -140,6 +140,15 @@ def reading(checks) -> str:
             f"not of {_parts([c for c in checks if not c.passed])}")
 
 
+def percent(fraction: float) -> str:
+    """A fraction as a percentage to 3 significant digits.
+
+    >>> percent(0.02), percent(0.015), percent(0.05)
+    ('2%', '1.5%', '5%')
+    """
+    return f"{100 * float(fraction):.3g}%"
+
+
 def fmt(values, digits: int = 3) -> str:
     """Numbers joined for a table cell, rounded to `digits` significant digits.
 
@@ -345,10 +354,12 @@ def score(meas: dict, settings: AuditSettings = AuditSettings()) -> tuple:
     """
     k, c, p = meas["k"], meas["c"], meas["paper"]
     tol, after = settings.tol, f"t ≥ {settings.t_after:g} s"
+    at_c, at_k = f"(c = {paper.FIXED_C:g})", f"(k = {paper.FIXED_K:g})"
+    c_from = f"c falls from {paper.C_VALUES[0]:g} to {paper.C_VALUES[-1]:g} {at_k}"
     claims = []
     claims.append(Claim(
         "Fig. 2(a), ¶1", "the values of the pack motions u decrease as the stiffness k increases from 5 to 20",
-        f"does peak |u| fall as k rises (c = 2)? record: {after}; steady state: its peak",
+        f"does peak |u| fall as k rises {at_c}? record: {after}; steady state: its peak",
         (Check("u", RECORD, f"{fmt(k.record_u)} m", falls(k.record_u)),
          Check("u", STEADY, f"{fmt(k.steady_u)} m", falls(k.steady_u)))))
     claims.append(Claim(
@@ -359,7 +370,7 @@ def score(meas: dict, settings: AuditSettings = AuditSettings()) -> tuple:
          Check("the period", STEADY, f"{fmt(k.period_steady)} s", falls(k.period_steady)))))
     claims.append(Claim(
         "Fig. 2(b), ¶1; Fig. 3(b), ¶3", "the same period of oscillation for different values of the damping coefficient",
-        f"do the periods over c = 2…0.02 (k = 5) differ by less than {settings.same_period:.0%}? "
+        f"do the periods over c = {paper.C_VALUES[0]:g}…{paper.C_VALUES[-1]:g} {at_k} differ by less than {percent(settings.same_period)}? "
         "Windows as in claim 2",
         (Check("the period", RECORD, f"spread {spread(c.period_record):.1%}",
                spread(c.period_record) < settings.same_period),
@@ -367,7 +378,7 @@ def score(meas: dict, settings: AuditSettings = AuditSettings()) -> tuple:
                spread(c.period_steady) < settings.same_period))))
     claims.append(Claim(
         "Fig. 2(b), 3(b), ¶1, ¶3", "decreasing the damping coefficient will increase the motion [and the velocity]",
-        f"do peak |u| and |u'| rise as c falls from 2 to 0.02 (k = 5)? record: {after}; steady state: its peaks",
+        f"do peak |u| and |u'| rise as {c_from}? record: {after}; steady state: its peaks",
         (Check("u", RECORD, f"{fmt(c.record_u)} m", rises(c.record_u)),
          Check("u", STEADY, f"{fmt(c.steady_u)} m", rises(c.steady_u)),
          Check("u'", RECORD, f"{fmt(c.record_v)} m/s", rises(c.record_v)),
@@ -375,7 +386,7 @@ def score(meas: dict, settings: AuditSettings = AuditSettings()) -> tuple:
     claims.append(_decay_faster(c, settings))
     claims.append(Claim(
         "Fig. 3(a), ¶2", "the amplitude [of the velocity] becomes larger as the stiffness values increase",
-        f"does peak |u'| rise with k (c = 2)? record: {after}, past the initial u'(0); steady state: its peak",
+        f"does peak |u'| rise with k {at_c}? record: {after}, past the initial u'(0); steady state: its peak",
         (Check("u'", RECORD, f"{fmt(k.record_v)} m/s", rises(k.record_v)),
          Check("u'", STEADY, f"{fmt(k.steady_v)} m/s", rises(k.steady_v))),
         note=(f"over the whole record the peak is |u'(0)| = {abs(settings.v0):.3g} m/s for every k"
@@ -385,7 +396,7 @@ def score(meas: dict, settings: AuditSettings = AuditSettings()) -> tuple:
     claims.append(_best_design(p, after, settings))
     claims.append(Claim(
         "¶4", "other smaller values of the damping coefficient make the system vibrate more rapidly",
-        "does the period fall as c falls from 2 to 0.02 (k = 5)? Windows as in claim 2 (the time to "
+        f"does the period fall as {c_from}? Windows as in claim 2 (the time to "
         "equilibrium is claim 5)",
         (Check("the period", RECORD, f"{fmt(c.period_record, 4)} s (spread {spread(c.period_record):.1%})",
                falls(c.period_record)),
@@ -422,9 +433,9 @@ def _decay_faster(c: Sweep, settings: AuditSettings) -> Claim:
     return Claim(
         "Fig. 2(b), 3(b), ¶1, ¶3", "the amplitude of the largest value of damping coefficient, c = 2, decays to zero "
         "faster than do the smaller values",
-        f"does c = 2 settle first (k = 5), and does u itself reach zero? The transient's {settings.tol:.0%} "
+        f"does c = {c.suspension[0].c:g} settle first (k = {c.suspension[0].k:g}), and does u itself reach zero? The transient's {percent(settings.tol)} "
         "settling time measured on the record and from its closed-form envelope; u: peak of the record's last "
-        f"forcing period, and of u_ss, against {settings.tol:.0%} of its record peak",
+        f"forcing period, and of u_ss, against {percent(settings.tol)} of its record peak",
         (Check("the transient", RECORD, f"settles at {_times(c.settle_record, settings.t_end)} s", first(c.settle_record)),
          Check("the transient", STEADY, f"envelope {fmt(c.settle_envelope)} s", first(c.settle_envelope)),
          Check("u itself", RECORD, f"last period {fmt(c.last_u)} m", bool(rec_u[0])),
@@ -448,7 +459,7 @@ def _decay_times(c: Sweep, settings: AuditSettings) -> Claim:
     return Claim(
         "¶4", "by taking [...] k = 5 and [...] c = 2, the system decays fairly quickly just after 15 seconds. "
         "However, with k = 5 and c = 1, the system only decays to zero after 30 seconds",
-        f"do {times} lie between the transient's {settings.tol:.0%} and {settings.tol / 2:.0%} settling times "
+        f"do {times} lie between the transient's {percent(settings.tol)} and {percent(settings.tol / 2)} settling times "
         "(measured on the record; closed-form envelope), and does u itself reach zero (as in claim 5)?",
         (Check("the transient", RECORD, rec_text, rec_ok),
          Check("the transient", STEADY, env_text, env_ok),
@@ -463,7 +474,7 @@ def _best_design(p: Sweep, after: str, settings: AuditSettings) -> Claim:
     return Claim(
         "¶4, Conclusion", "the vibration system for both displacement and velocity oscillates with a stable "
         "condition damping value of c = 2 and spring stiffness of k = 5",
-        f"of the paper's {n} designs, does c = 2, k = 5 settle first ({tol:.0%}; measured on the record, "
+        f"of the paper's {n} designs, does c = {p.suspension[0].c:g}, k = {p.suspension[0].k:g} settle first ({percent(tol)}; measured on the record, "
         f"closed-form envelope) and move least (peak |u|; record {after}, steady state)?",
         (Check("settling", RECORD, f"{_times(p.settle_record[0], settings.t_end)} s, others {_times(p.settle_record[1:].min(), settings.t_end)} s or more",
                bool(p.settle_record[0] <= p.settle_record.min())),
