@@ -19,6 +19,11 @@ claim, never replace it, and no verdict or reading is ever typed.
 `measure` runs the paper's sweeps once for given `AuditSettings`,
 `score` turns the measurements into the claims, `sensitivity` repeats both
 for other values of the paper's unstated choices.
+
+The closed forms the checks lean on -- the damped period 2 pi / omega_d and
+the envelope settling time 2 m ln(1/tol) / c of the free response -- are
+textbook (e.g. D. J. Inman, *Engineering Vibration*, 4th ed., Pearson, 2014,
+ch. 1).
 """
 from __future__ import annotations
 
@@ -487,7 +492,14 @@ def _best_design(p: Sweep, after: str, settings: AuditSettings) -> Claim:
 
 
 def audit(settings: AuditSettings = AuditSettings()) -> tuple:
-    """`score` of `measure`: the claims under `settings`."""
+    """`score` of `measure`: the claims under `settings`.
+
+    Examples
+    --------
+    >>> claims = audit(AuditSettings(t_end=20.0))
+    >>> claims[0].verdict, claims[7].reading
+    ('holds', 'true of the transient (steady state); not of the transient (record) and u itself (record and steady state)')
+    """
     return score(measure(settings), settings)
 
 
