@@ -56,7 +56,7 @@ class Tolerance:
 ROUNDING = "1 unit of rounding between values equal up to round-off, 1 unit of margin for another libm"
 
 TOLERANCES = {
-    "verification_methods": Tolerance(2, "four solutions of one linear ODE, no thresholds: " + ROUNDING),
+    "verification_methods": Tolerance(2, "solutions of one linear ODE and their differences floored at 1e-9 m: " + ROUNDING),
     "verification_rk4_order": Tolerance(2, "RK4 errors are truncation errors (>= 1e-9), far above round-off: " + ROUNDING),
     "verification_fourier_series": Tolerance(2, "closed-form partial sums: " + ROUNDING),
     "figure2a_displacement": Tolerance(2, "RK4 trajectories, 2000 steps: " + ROUNDING),
@@ -71,6 +71,7 @@ TOLERANCES = {
     "walking_response": Tolerance(2, "RK4 and closed-form responses to a harmonic trunk: " + ROUNDING),
     "walking_transmissibility": Tolerance(2, "closed-form gains: " + ROUNDING),
     "walking_speed": Tolerance(2, "closed-form gains along the gait law: " + ROUNDING),
+    "walking_damping": Tolerance(2, "closed-form gains over a damping sweep: " + ROUNDING),
     "walking_cubic": Tolerance(2, "cubic suspension by RK4 and DOP853, peaks of settled records: " + ROUNDING),
     "walking_sampled": Tolerance(2, "a spline through a sampled signal, then RK4: " + ROUNDING),
     "walking_synthetic_trunk": Tolerance(2, "sampled sinusoids: " + ROUNDING),

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from backpack.reporting import below, significant
+from backpack.resolution import below, significant
 
 
 def test_significant_keeps_the_leading_digits_of_every_decade():
