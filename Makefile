@@ -20,7 +20,7 @@ NAMES     := $(basename $(notdir $(NOTEBOOKS)))
 EXECUTED  := $(NAMES:%=$(BUILD)/executed/%.ipynb)
 PACKAGE   := $(wildcard backpack/*.py backpack/*/*.py)
 
-.PHONY: help env figures notebooks test unit nbval lab bench clean freeze browser-test
+.PHONY: help env data figures notebooks test unit nbval lab bench clean freeze browser-test
 
 help:
 	@echo "make figures    rebuild every figure in figures/ (runs the notebooks headless)"
@@ -29,9 +29,16 @@ help:
 	@echo "make bench      time the fast paths against their comparisons"
 	@echo "make notebooks  re-execute the committed notebooks in place (refresh their outputs)"
 	@echo "make lab        open JupyterLab on notebooks/"
+	@echo "make data       download and verify the measured trunk recording (once; then offline)"
 	@echo "make clean      remove build/ and the virtual environment"
 
 env: $(STAMP)
+
+# the measured trunk (GaitPy's demo recording): downloaded once, sha256-checked (backpack/datasets.py)
+DATA := $(BUILD)/data/gaitpy_demo_data.csv
+data: $(DATA)
+$(DATA): | $(STAMP)
+	$(BIN)/python -m backpack.datasets fetch $(BUILD)/data
 
 $(STAMP): environment.txt pyproject.toml
 	rm -rf $(VENV)
@@ -48,7 +55,7 @@ $(STAMP): environment.txt pyproject.toml
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 PARAMS_STAMP := $(BUILD)/.params
 
-figures: $(STAMP)
+figures: $(STAMP) $(DATA)
 ifeq ($(NOTEBOOKS),)
 	@echo "no notebooks yet: nothing to build"
 else
@@ -60,7 +67,7 @@ $(PARAMS_STAMP): FORCE
 	@mkdir -p $(BUILD)
 	@echo '$(PARAMS)' | cmp -s - $@ || echo '$(PARAMS)' > $@
 
-$(BUILD)/executed/%.ipynb: notebooks/%.ipynb $(PACKAGE) $(STAMP) $(PARAMS_STAMP)
+$(BUILD)/executed/%.ipynb: notebooks/%.ipynb $(PACKAGE) $(STAMP) $(PARAMS_STAMP) | $(DATA)
 	@mkdir -p $(BUILD)/executed figures
 	rm -rf $(BUILD)/figures/$*
 	mkdir -p $(BUILD)/figures/$*
@@ -72,7 +79,7 @@ $(BUILD)/executed/%.ipynb: notebooks/%.ipynb $(PACKAGE) $(STAMP) $(PARAMS_STAMP)
 FORCE:
 
 # -- committed notebook outputs ---------------------------------------------------------
-notebooks: $(STAMP)
+notebooks: $(STAMP) $(DATA)
 	@mkdir -p $(BUILD)
 	@for nb in $(NOTEBOOKS); do \
 	  echo "executing $$nb"; \
@@ -83,10 +90,10 @@ notebooks: $(STAMP)
 # -- tests ----------------------------------------------------------------------------
 test: unit nbval
 
-unit: $(STAMP)
+unit: $(STAMP) $(DATA)
 	$(BIN)/python -m pytest -q -p no:cacheprovider --doctest-modules backpack tests --ignore=tests/browser
 
-nbval: $(STAMP)
+nbval: $(STAMP) $(DATA)
 ifeq ($(NOTEBOOKS),)
 	@echo "no notebooks yet: no notebook checks"
 else
@@ -94,7 +101,7 @@ else
 	  --nbval-sanitize-with ../tests/sanitize.cfg $(notdir $(NOTEBOOKS))
 endif
 
-lab: $(STAMP)
+lab: $(STAMP) $(DATA)
 	$(BIN)/jupyter lab --notebook-dir=notebooks
 
 clean:

@@ -23,3 +23,11 @@ __all__ = [
     "relative_displacement_gain", "simulate", "simulate_base", "step_frequency", "time_grid",
     "transmissibility", "walking_speed", "write_trunk_csv",
 ]
+
+# the measured trunk: accelerometer reader, walking bouts, the GaitPy demo recording
+from .accelerometer import (BoutParameters, TrunkFilter, WalkingBout, detect_bouts, estimate_step_frequency,
+                            read_accelerometer_csv)
+from .datasets import gaitpy_demo_path, walking_bouts
+
+__all__ += ["BoutParameters", "TrunkFilter", "WalkingBout", "detect_bouts", "estimate_step_frequency",
+            "gaitpy_demo_path", "read_accelerometer_csv", "walking_bouts"]
