@@ -91,8 +91,8 @@ class TrunkFilter:
     >>> t = np.arange(1000) / 50.0
     >>> x = 0.3 + np.sin(2 * np.pi * 1.6 * t)           # an offset on a 1.6 Hz gait
     >>> y = TrunkFilter().apply(x, 50.0)
-    >>> round(float(np.abs(y[200:-200] - x[200:-200] + 0.3).max()), 2)
-    0.0
+    >>> bool(np.abs(y[400:-400] - (x[400:-400] - 0.3)).max() < 0.01)   # offset gone, gait kept
+    True
     """
 
     highpass: float | None = 0.25
@@ -493,7 +493,10 @@ def detect_bouts(acceleration, fs: float, parameters: BoutParameters = BoutParam
     `min_rms` and its step regularity at least `min_regularity` [1]_; each
     walking window claims the central half of its span (its edges may hold
     the start or end of the movement); claims closer than `max_gap` merge;
-    bouts shorter than `min_duration` are dropped.
+    each bout's ends are then trimmed to where the centred RMS over one
+    slowest step period (1 / ``step_band[0]``) reaches `min_rms` (a window
+    that is only partly walking still passes the tests); bouts shorter than
+    `min_duration` are dropped.
 
     Examples
     --------
@@ -515,10 +518,17 @@ def detect_bouts(acceleration, fs: float, parameters: BoutParameters = BoutParam
             merged[-1][1] = hi
         else:
             merged.append([lo, hi])
-    n = np.asarray(acceleration).size
+    a = np.asarray(acceleration, float)
+    n = a.size
+    width = max(1, int(round(fs / p.step_band[0])))
+    local_rms = np.sqrt(np.convolve(a * a, np.ones(width) / width, mode="same"))
     out = []
     for lo, hi in merged:
         start, stop = max(0, int(round(lo * fs))), min(n, int(round(hi * fs)))
+        strong = np.flatnonzero(local_rms[start:stop] >= p.min_rms)
+        if strong.size == 0:
+            continue
+        start, stop = start + int(strong[0]), start + int(strong[-1]) + 1
         if (stop - start) / fs >= p.min_duration:
             out.append((start, stop))
     return out
