@@ -37,16 +37,18 @@ References
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from datetime import datetime
+from pathlib import Path
 
 import numpy as np
 from scipy import signal
 
 from . import _validation as check
-from .trunk import SampledTrunk, _open_lines
-from .units import G
+# the package's public names only (its modules are being reorganised); this module is imported last
+from . import G, SampledTrunk
 
 #: the columns after the timestamp, in the GENEActiv export's order
 AXES = ("x", "y", "z")
@@ -180,6 +182,21 @@ class TrunkAcceleration:
     def duration(self) -> float:
         """Length of the record, s (n / fs)."""
         return self.t.size / self.fs
+
+
+def _open_lines(path):
+    if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"`path` must be a file name (str or os.PathLike), got {path!r}")
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"accelerometer file '{path}' does not exist")
+    if not path.is_file():
+        raise ValueError(f"accelerometer file '{path}' is not a regular file (a directory?)")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"accelerometer file '{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    return path, text.splitlines()
 
 
 def _where(path, line, column=None):

@@ -19,9 +19,8 @@ import numpy as np
 from scipy import signal
 
 from . import _validation as check
-from .base_excitation import simulate_base
-from .model import Suspension
-from .trunk import SampledTrunk, TrunkMotion
+# the package's public names only (its modules are being reorganised); this module is imported last
+from . import SampledTrunk, Suspension, simulate_base
 
 
 def fine_grid(trunk: SampledTrunk, fs: float, substeps: int = 16) -> np.ndarray:
@@ -36,7 +35,7 @@ def fine_grid(trunk: SampledTrunk, fs: float, substeps: int = 16) -> np.ndarray:
     >>> fine_grid(trunk, 50.0, 4).size
     41
     """
-    if not isinstance(trunk, TrunkMotion) or trunk.span is None:
+    if getattr(trunk, "span", None) is None or not callable(getattr(trunk, "acceleration", None)):
         raise TypeError(f"`trunk` must be a trunk signal with a finite span (a SampledTrunk), got {trunk!r}")
     fs = float(check.positive("fs", fs))
     substeps = check.positive_int("substeps", substeps)

@@ -12,7 +12,6 @@ from backpack.accelerometer import (BoutParameters, TrunkFilter, detect_bouts, e
 from backpack.datasets import (GAITPY_FILES, GAITPY_WHEEL, data_dir, fetch, gaitpy_demo_path,
                                gaitpy_reference_bouts, walking_bouts)
 from backpack.measured import fine_grid, response_map, spectral_leakage, summarise
-from backpack.trunk import TrunkMotion
 
 HEADER = """Device Type,GENEActiv
 Measurement Frequency,50.0 Hz
@@ -242,7 +241,7 @@ def test_bouts_and_step_frequency_agree_with_gaitpy(bouts):
 
 
 def test_spline_invents_no_energy_above_nyquist(bouts):
-    class LinearTrunk(TrunkMotion):
+    class LinearTrunk:
         # the piecewise-linear interpolant: kinks at every sample, the counter-example
         def __init__(self, t, a):
             self.t, self.a, self.span = t, a, (float(t[0]), float(t[-1]))
@@ -295,3 +294,16 @@ def test_rigid_limit_force_is_mass_times_trunk_acceleration(bouts):
     trunk_rms = np.sqrt(np.mean(trunk.acceleration(t[t >= 5.0]) ** 2))
     # a near-rigid pack carries m y''; content below 15 Hz (r < 0.15) sees |T| within ~2 % of 1
     assert float(s.force_rms) == pytest.approx(5.0 * trunk_rms, rel=0.03)
+
+
+def test_notebook_rejects_a_bad_filter_with_the_package_error(tmp_path):
+    import papermill as pm
+    from pathlib import Path
+
+    notebooks = Path(__file__).resolve().parents[1] / "notebooks"
+    with pytest.raises(pm.PapermillExecutionError) as info:
+        pm.execute_notebook(str(notebooks / "07_measured_trunk.ipynb"), str(tmp_path / "out.ipynb"),
+                            parameters=dict(highpass=20.0, lowpass=10.0, output_dir=str(tmp_path / "figures")),
+                            cwd=str(notebooks), kernel_name="python3", progress_bar=False)
+    assert "`highpass` (20.0 Hz) must be below `lowpass` (10.0 Hz)" in str(info.value)
+    assert not (tmp_path / "figures").exists()
