@@ -38,7 +38,7 @@ env: $(STAMP)
 DATA := $(BUILD)/data/gaitpy_demo_data.csv
 data: $(DATA)
 $(DATA): | $(STAMP)
-	$(BIN)/python -m backpack.datasets fetch $(BUILD)/data
+	$(BIN)/python -c 'import sys; from backpack.datasets import main; sys.exit(main(sys.argv[1:]))' fetch $(BUILD)/data
 
 $(STAMP): environment.txt pyproject.toml
 	rm -rf $(VENV)

@@ -16,7 +16,7 @@ Source: https://pypi.org/project/gaitpy/1.6.1/ (wheel
 Licence: MIT, "Copyright (c) 2019 Matt", reproduced in `LICENCE`.
 
 The files are not committed: ``make data`` (a prerequisite of every target
-that needs them) runs ``python -m backpack.datasets fetch``, which downloads
+that needs them) runs `fetch` (the command line `main`), which downloads
 the wheel with ``pip download --no-deps --only-binary=:all: gaitpy==1.6.1``
 into ``build/data/`` (GaitPy itself is never installed), checks the wheel's
 sha256, extracts the two files and checks theirs. Afterwards no network is
@@ -84,7 +84,7 @@ SOFTWARE.
 #: environment variable that moves the data folder (default: build/data of the source tree)
 DATA_DIR_VARIABLE = "BACKPACK_DATA_DIR"
 
-_HOW_TO_GET = "run `make data` in the compendium (or `python -m backpack.datasets fetch`)"
+_HOW_TO_GET = "run `make data` in the compendium (or call `backpack.datasets.fetch()`)"
 
 
 def data_dir() -> Path:
@@ -276,9 +276,10 @@ def fetch(folder=None, python: str = sys.executable) -> list[Path]:
 
 
 def main(argv=None) -> int:
+    """Command line: ``fetch [FOLDER]`` runs `fetch` and prints the verified files; returns the exit status."""
     args = sys.argv[1:] if argv is None else list(argv)
     if not args or args[0] != "fetch" or len(args) > 2:
-        print("usage: python -m backpack.datasets fetch [FOLDER]", file=sys.stderr)
+        print("usage: main(['fetch', FOLDER]) (FOLDER optional; `make data` runs it)", file=sys.stderr)
         return 2
     for path in fetch(args[1] if len(args) == 2 else None):
         print(f"verified {path}")
