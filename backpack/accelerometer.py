@@ -270,9 +270,10 @@ def read_accelerometer_csv(path, *, filter: TrunkFilter = TrunkFilter(), gravity
         Columns after z (light, button, temperature) are ignored. If the
         header states ``Measurement Frequency`` it must agree with the
         timestamps, and an accelerometer axis's ``Units`` must be g.
-    filter : TrunkFilter, optional
+    filter : TrunkFilter or None, optional
         The band-pass applied after removing gravity (see `TrunkFilter` for
-        why: sensor tilt, drift, the noise floor).
+        why: sensor tilt, drift, the noise floor). ``None`` subtracts the
+        mean only.
     gravity_tolerance : float, optional
         The vertical axis is the one whose median reading is largest in
         magnitude; that median must be within this many g of 1 (default
