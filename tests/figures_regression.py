@@ -75,6 +75,11 @@ TOLERANCES = {
     "walking_cubic": Tolerance(2, "cubic suspension by RK4 and DOP853, peaks of settled records: " + ROUNDING),
     "walking_sampled": Tolerance(2, "a spline through a sampled signal, then RK4: " + ROUNDING),
     "walking_synthetic_trunk": Tolerance(2, "sampled sinusoids: " + ROUNDING),
+    "measured_signal": Tolerance(2, "the recording through a zero-phase band-pass; bout edges from thresholds "
+                                 "that no window meets within round-off: " + ROUNDING),
+    "measured_spectrum": Tolerance(2, "Welch estimates (FFTs of a few hundred points): " + ROUNDING),
+    "measured_response": Tolerance(2, "RK4 on a spline through the recording: " + ROUNDING),
+    "measured_map": Tolerance(2, "RMS and peaks of RK4 runs on a grid: " + ROUNDING),
     "explorer_snapshot": Tolerance(2, "one RK4 run and its closed-form parts: " + ROUNDING),
 }
 
