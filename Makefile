@@ -77,7 +77,7 @@ notebooks: $(STAMP)
 	@for nb in $(NOTEBOOKS); do \
 	  echo "executing $$nb"; \
 	  $(BIN)/papermill --no-progress-bar --cwd notebooks $$nb $(BUILD)/refresh.ipynb || exit 1; \
-	  $(BIN)/python -m backpack.pipeline strip $(BUILD)/refresh.ipynb $$nb || exit 1; \
+	  $(BIN)/python tests/tools/strip_notebook.py strip $(BUILD)/refresh.ipynb $$nb || exit 1; \
 	done
 
 # -- tests ----------------------------------------------------------------------------

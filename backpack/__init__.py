@@ -5,13 +5,13 @@ load carriage activity": the model m u'' + c u' + k u = F(t), its forcing, four
 solvers and the metrics that judge a design (the paper's system), and the pack
 on a moving trunk in SI units with an optional cubic suspension.
 """
-from .base_excitation import (BaseResponse, CubicSuspension, interface_force_gain,
-                              peak_transmissibility_frequency, relative_displacement_gain,
-                              simulate_base, transmissibility)
 from .forcing import DEFAULT_HARMONICS, PAPER_FORCE, SquareWave
-from .model import Suspension
-from .response import Response
-from .simulate import METHODS, simulate, time_grid
+from .frequency import (interface_force_gain, peak_transmissibility_frequency, relative_displacement_gain,
+                        transmissibility)
+from .model import CubicSuspension, Suspension
+from .results import BaseResponse, Response
+from .simulate import simulate, simulate_base, time_grid
+from .solvers import METHODS
 from .trunk import (HarmonicTrunk, SampledTrunk, read_trunk_csv, step_frequency, walking_speed,
                     write_trunk_csv)
 from .units import G, PER_MM, paper_to_si

@@ -11,6 +11,20 @@ import numbers
 import numpy as np
 
 
+def scalar_or_array(x):
+    """A float for a 0-d result, else the float array: how every function returns one design's number."""
+    x = np.asarray(x, dtype=float)
+    return float(x) if x.ndim == 0 else x
+
+
+def single(name: str, value) -> float:
+    """A finite scalar; an array is refused with its shape (for arguments that describe one thing)."""
+    arr = finite(name, value)
+    if arr.ndim:
+        raise ValueError(f"`{name}` must be a single number, got an array of shape {arr.shape}")
+    return float(arr)
+
+
 def _describe(value) -> str:
     arr = np.asarray(value)
     if arr.ndim == 0:

@@ -49,10 +49,7 @@ class SquareWave:
     harmonics: int | None = None
 
     def __post_init__(self):
-        a = check.finite("amplitude", self.amplitude)
-        if a.ndim != 0:
-            raise ValueError(f"`amplitude` must be a single number, got an array of shape {a.shape}")
-        object.__setattr__(self, "amplitude", float(a))
+        object.__setattr__(self, "amplitude", check.single("amplitude", self.amplitude))
         if self.harmonics is not None:
             object.__setattr__(self, "harmonics", check.positive_int("harmonics", self.harmonics))
 
@@ -62,7 +59,25 @@ class SquareWave:
 
     @property
     def period(self) -> float:
+        """2 pi: the wave's period (in the model's time unit)."""
         return 2.0 * np.pi
+
+    @property
+    def half_period(self) -> float:
+        """pi: the length of each constant piece of the exact wave."""
+        return 0.5 * self.period
+
+    def sign(self, t):
+        """+1 on the first half of each period, -1 on the second (the exact wave's sign rule).
+
+        Returns
+        -------
+        sign, tau : ndarray, shaped like `t`
+            The sign and the time elapsed since the half period began.
+        """
+        phase = np.mod(np.asarray(t, dtype=float), self.period)
+        first = phase < self.half_period
+        return np.where(first, 1.0, -1.0), np.where(first, phase, phase - self.half_period)
 
     @property
     def harmonic_numbers(self) -> np.ndarray:
@@ -80,8 +95,7 @@ class SquareWave:
     def __call__(self, t):
         t = np.asarray(t, dtype=float)
         if self.is_exact:
-            phase = np.mod(t, 2.0 * np.pi)
-            return np.where(phase < np.pi, self.amplitude, -self.amplitude)
+            return self.amplitude * self.sign(t)[0]
         n, b = self.harmonic_numbers, self.coefficients
         if t.size * n.size <= 1 << 16:
             # few times (an adaptive solver's single evaluations): one small matrix product
@@ -96,8 +110,8 @@ class SquareWave:
         """Times in the open interval (t0, t1) where F jumps (j pi for the exact wave)."""
         if not self.is_exact:
             return np.empty(0)
-        j = np.arange(np.floor(t0 / np.pi) + 1, np.ceil(t1 / np.pi))
-        s = j * np.pi
+        j = np.arange(np.floor(t0 / self.half_period) + 1, np.ceil(t1 / self.half_period))
+        s = j * self.half_period
         return s[(s > t0) & (s < t1)]
 
     def __repr__(self) -> str:

@@ -27,59 +27,44 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validation as check
-from .forcing import PAPER_FORCE, SquareWave
-from .free import free_response, fundamental_pair
+from . import closed_form
+from .forcing import SquareWave
 from .model import Suspension
-from .response import Response
-from .solvers.analytic import particular
+from .results import Response
 
 #: quantities whose peaks are reported, in this order
 QUANTITIES = ("displacement", "velocity", "acceleration", "interface_force")
 
-
-def _fields(suspension, shape=None):
-    shape = suspension.shape if shape is None else shape
-    m, c, k = (np.broadcast_to(np.asarray(x, float), shape) for x in (suspension.m, suspension.c, suspension.k))
-    return m, c, k
+#: the force whose steady state and peaks are measured unless another is given: the exact wave
+EXACT_WAVE = SquareWave()
 
 
-def _require_square_wave(force, name="force"):
+def _check_design(suspension, force):
+    if not isinstance(suspension, Suspension):
+        raise TypeError(f"`suspension` must be a backpack.Suspension, got {type(suspension).__name__}")
     if not isinstance(force, SquareWave):
-        raise TypeError(f"`{name}` must be a backpack.SquareWave for a closed-form steady state, got {force!r}")
-
-
-def _require_damped(suspension):
-    c = np.asarray(suspension.c)
-    if np.any(c == 0):
+        raise TypeError(f"`force` must be a backpack.SquareWave for a closed-form steady state, got {force!r}")
+    if np.any(np.asarray(suspension.c) == 0):
         raise ValueError(
             "`c` must be positive for a steady state: an undamped pack's transient never decays, "
             "so no periodic response is reached (got c = 0)"
         )
 
 
-def periodic_start(suspension: Suspension, amplitude: float = 1.0):
+def periodic_start(suspension: Suspension, force: SquareWave = EXACT_WAVE):
     """State (u, u') at t = 0 of the exact square wave's periodic orbit.
 
     Returns
     -------
     u0, v0 : ndarray, shape `suspension.shape`
     """
-    _require_damped(suspension)
-    m, c, k = _fields(suspension)
-    sigma, q, w2 = c / (2 * m), (c * c - 4 * k * m) / (4 * m * m), k / m
-    # half-period transition matrix Phi from the fundamental pair
-    ec, es = fundamental_pair(sigma, q, w2, np.pi)
-    p00, p01 = ec + sigma * es, es
-    p10, p11 = -w2 * es, ec - sigma * es
-    us = amplitude / k
-    # (I + Phi) z0 = (Phi - I) z_s with z_s = (us, 0)
-    a00, a01, a10, a11 = 1 + p00, p01, p10, 1 + p11
-    r0, r1 = (p00 - 1) * us, p10 * us
-    det = a00 * a11 - a01 * a10
-    return (a11 * r0 - a01 * r1) / det, (a00 * r1 - a10 * r0) / det
+    _check_design(suspension, force)
+    sigma, q, w2 = suspension.rates()
+    static = force.amplitude / suspension.coefficients()[2]
+    return closed_form.square_wave_periodic_start(sigma, q, w2, static, force.half_period)
 
 
-def steady_state(suspension: Suspension, t, force: SquareWave = PAPER_FORCE):
+def steady_state(suspension: Suspension, t, force: SquareWave = EXACT_WAVE):
     """Steady-state (periodic) displacement and velocity at times `t`.
 
     Parameters
@@ -87,30 +72,28 @@ def steady_state(suspension: Suspension, t, force: SquareWave = PAPER_FORCE):
     suspension : Suspension
         Damped designs (c > 0).
     t : array_like, shape (nt,)
-    force : SquareWave
-        A truncated series (sum of the harmonics' steady states) or the exact
-        wave (its periodic orbit).
+    force : SquareWave, optional
+        The exact wave (default; its periodic orbit) or a truncated series
+        (the sum of the harmonics' steady states).
 
     Returns
     -------
     u_ss, v_ss : ndarray, shape ``suspension.shape + (nt,)``
     """
-    _require_square_wave(force)
-    _require_damped(suspension)
+    _check_design(suspension, force)
     t = check.finite("t", t)
     if t.ndim != 1:
         raise ValueError(f"`t` must be 1-D, got an array of shape {t.shape}")
-    shape = suspension.shape
-    m, c, k = _fields(suspension)
+    m, c, k = suspension.coefficients()
+    sigma, q, w2 = closed_form.rates(m, c, k)
     if not force.is_exact:
-        return particular(suspension, force, t, shape)
-    u0, v0 = periodic_start(suspension, force.amplitude)
-    phase = np.mod(t, 2 * np.pi)
-    sign = np.where(phase < np.pi, 1.0, -1.0)
-    tau = np.mod(phase, np.pi)
+        amplitude = force.coefficients / m[..., None]
+        return closed_form.sinusoid_response(sigma, w2, amplitude, force.harmonic_numbers, 0.0, t)
+    u0, v0 = periodic_start(suspension, force)
+    sign, tau = force.sign(t)
     us = (force.amplitude / k)[..., None]
-    du, dv = free_response((c / (2 * m))[..., None], ((c * c - 4 * k * m) / (4 * m * m))[..., None],
-                           (k / m)[..., None], u0[..., None] - us, v0[..., None], tau)
+    du, dv = closed_form.free_response(sigma[..., None], q[..., None], w2[..., None],
+                                       u0[..., None] - us, v0[..., None], tau)
     return sign * (us + du), sign * dv
 
 
@@ -120,7 +103,7 @@ def transient(response: Response):
         raise TypeError(f"`response` must be a backpack.Response, got {type(response).__name__}")
     susp = response.suspension
     if susp.shape != response.shape:
-        susp = Suspension(*(np.broadcast_to(np.asarray(getattr(susp, f), float), response.shape) for f in "mck"))
+        susp = Suspension(*susp.coefficients(response.shape))
     u_ss, v_ss = steady_state(susp, response.t, response.force)
     return response.u - u_ss, response.v - v_ss
 
@@ -133,9 +116,8 @@ def transient_envelope(response: Response):
     with R from the transient's displacement and velocity at t0.
     """
     u_tr, v_tr = transient(response)
-    shape = response.shape
-    sigma = np.broadcast_to(np.asarray(response.suspension.sigma, float), shape)
-    wd = np.broadcast_to(np.asarray(response.suspension.omega_d, float), shape)
+    sigma, q, _ = response.suspension.rates(response.shape)
+    wd = np.sqrt(np.maximum(-q, 0.0))
     if np.any(wd <= 0):
         raise ValueError("`response` must be of underdamped designs: only they oscillate inside an envelope")
     du, dv = u_tr[..., 0], v_tr[..., 0]
@@ -159,8 +141,7 @@ def oscillation_period(t, x):
             continue
         cross = t[up] + (t[up + 1] - t[up]) * (-row[up]) / (row[up + 1] - row[up])
         out[i] = (cross[-1] - cross[0]) / (cross.size - 1)
-    out = out.reshape(x.shape[:-1])
-    return float(out) if out.ndim == 0 else out
+    return check.scalar_or_array(out.reshape(x.shape[:-1]))
 
 
 def settling_time(t, x, tol: float = 0.02):
@@ -210,7 +191,7 @@ def settling_time(t, x, tol: float = 0.02):
         frac = (y0 - b) / (y0 - y1)
         out[inner] = t[i] + frac * (t[i + 1] - t[i])
     out[ended_outside] = np.inf
-    return float(out) if out.ndim == 0 else out
+    return check.scalar_or_array(out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -233,7 +214,7 @@ def response_peaks(response: Response) -> Peaks:
     return Peaks(*(np.abs(x).max(axis=-1) for x in (response.u, response.v, response.a, response.interface_force)))
 
 
-def steady_state_peaks(suspension: Suspension, force: SquareWave = SquareWave(), samples: int = 1024,
+def steady_state_peaks(suspension: Suspension, force: SquareWave = EXACT_WAVE, samples: int = 1024,
                        chunk: int = 65536) -> Peaks:
     """Peak magnitudes of the steady (periodic) response of every design.
 
@@ -242,8 +223,9 @@ def steady_state_peaks(suspension: Suspension, force: SquareWave = SquareWave(),
     suspension : Suspension
         Damped designs (c > 0), any grid shape.
     force : SquareWave, optional
-        The exact wave (default; exact peaks from closed forms) or a
-        truncated series (peaks sampled at `samples` points a period).
+        The exact wave (default; exact peaks from closed forms,
+        `backpack.closed_form.square_wave_peaks`) or a truncated series
+        (peaks sampled at `samples` points a period).
     samples : int, optional
         Samples per period for a truncated series.
     chunk : int, optional
@@ -252,88 +234,24 @@ def steady_state_peaks(suspension: Suspension, force: SquareWave = SquareWave(),
     Returns
     -------
     Peaks
-        Arrays of shape `suspension.shape`.
+        Arrays of shape `suspension.shape` (floats for a single design).
     """
-    _require_square_wave(force)
-    _require_damped(suspension)
+    _check_design(suspension, force)
     samples = check.positive_int("samples", samples)
     chunk = check.positive_int("chunk", chunk)
-    m, c, k = (x.ravel() for x in _fields(suspension))
+    m, c, k = (x.ravel() for x in suspension.coefficients())
     out = np.empty((4, m.size))
     for lo in range(0, m.size, chunk):
         sl = slice(lo, lo + chunk)
-        part = Suspension(m[sl], c[sl], k[sl])
-        out[:, sl] = (_exact_peaks(part, force.amplitude) if force.is_exact
-                      else _series_peaks(part, force, samples))
-    return Peaks(*(row.reshape(suspension.shape) if suspension.shape else float(row[0]) for row in out))
-
-
-def _free_extremum_times(sigma, q, alpha, beta, horizon, count):
-    """Times in (0, horizon) where e^{-sigma t}(alpha C + beta S) = 0, padded with NaN to `count` columns.
-
-    Underdamped: alpha cos(wd t) + (beta / wd) sin(wd t) = 0 has the roots
-    (theta + j pi) / wd. Critical and overdamped: at most one root,
-    t = -(alpha / beta) atanh(x) / x with x = alpha r / beta (-> -alpha / beta as r -> 0).
-    """
-    n = sigma.size
-    times = np.full((n, count), np.nan)
-    under = q < 0
-    if np.any(under):
-        wd = np.sqrt(-q[under])
-        theta = np.mod(np.arctan2(-alpha[under] * wd, beta[under]), np.pi)
-        j = np.arange(count)
-        cand = (theta[:, None] + j[None, :] * np.pi) / wd[:, None]
-        times[under] = np.where(cand < horizon, cand, np.nan)
-    mono = ~under
-    if np.any(mono):
-        r = np.sqrt(np.maximum(q[mono], 0.0))
-        a, b = alpha[mono], beta[mono]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = a * r / b
-            ratio = np.where(np.abs(x) > 1e-8, np.arctanh(x) / x, 1.0)
-            root = -(a / b) * ratio
-        ok = (b != 0) & (np.abs(x) < 1) & (root > 0) & (root < horizon)
-        col = np.where(ok, root, np.nan)
-        times[mono, 0] = col
-    return times
-
-
-def _exact_peaks(s: Suspension, amplitude: float) -> np.ndarray:
-    m, c, k = _fields(s)
-    sigma, q, w2 = c / (2 * m), (c * c - 4 * k * m) / (4 * m * m), k / m
-    u0, v0 = periodic_start(s, amplitude)
-    # over the half period with F = +A: z = z_s + free response of dz0 = z0 - z_s
-    du, dv = u0 - amplitude / k, v0
-    # each quantity y = offset + p . dz(t); its value and slope at 0 seed its own free response
-    a_du = -w2 * du - 2 * sigma * dv  # acceleration of the deviation at 0
-    j_du = -w2 * dv - 2 * sigma * a_du  # its derivative
-    s_du = -w2 * a_du - 2 * sigma * j_du
-    quantities = {
-        # name: (offset, y(0), y'(0), y''(0))
-        "displacement": (amplitude / k, du, dv, a_du),
-        "velocity": (0.0 * k, dv, a_du, j_du),
-        "acceleration": (0.0 * k, a_du, j_du, s_du),
-        "interface_force": (amplitude + 0.0 * k, k * du + c * dv, k * dv + c * a_du, k * a_du + c * j_du),
-    }
-    # the steady acceleration is (A - k u - c v)/m = a of the deviation (the static part is at rest)
-    count = int(np.ceil(np.max(np.sqrt(np.maximum(-q, 0.0))))) + 2
-    out = np.empty((4, m.size))
-    for row, name in enumerate(QUANTITIES):
-        off, y0, y1, y2 = quantities[name]
-        # extremum times: zeros of y'(t), a free response with y'(0) = y1, y''(0) = y2
-        times = _free_extremum_times(sigma, q, y1, y2 + sigma * y1, np.pi, count)
-        tt = np.concatenate([np.zeros((m.size, 1)), np.full((m.size, 1), np.pi), times], axis=1)
-        valid = np.isfinite(tt)
-        yy, _ = free_response(sigma[:, None], q[:, None], w2[:, None], y0[:, None], y1[:, None], np.where(valid, tt, 0.0))
-        val = np.abs(off[:, None] + yy)
-        out[row] = np.where(valid, val, 0.0).max(axis=1)
-    return out
+        out[:, sl] = (closed_form.square_wave_peaks(m[sl], c[sl], k[sl], force.amplitude, force.half_period)
+                      if force.is_exact else _series_peaks(Suspension(m[sl], c[sl], k[sl]), force, samples))
+    return Peaks(*(check.scalar_or_array(row.reshape(suspension.shape)) for row in out))
 
 
 def _series_peaks(s: Suspension, force: SquareWave, samples: int) -> np.ndarray:
-    t = np.arange(samples) * (2 * np.pi / samples)
+    t = np.arange(samples) * (force.period / samples)
     u, v = steady_state(s, t, force)
-    m, c, k = (x[:, None] for x in _fields(s))
+    m, c, k = (x[:, None] for x in s.coefficients())
     fint = k * u + c * v
     a = (force(t) - fint) / m
     return np.stack([np.abs(x).max(axis=-1) for x in (u, v, a, fint)])
@@ -403,7 +321,7 @@ class DesignMetrics:
         return Peaks(*(getattr(self, name) for name in QUANTITIES))
 
 
-def design_metrics(suspension: Suspension, force: SquareWave = SquareWave(), tol: float = 0.02,
+def design_metrics(suspension: Suspension, force: SquareWave = EXACT_WAVE, tol: float = 0.02,
                    chunk: int = 65536) -> DesignMetrics:
     """Settling time and steady-state peaks of a whole design grid, without any trajectory.
 
@@ -447,10 +365,7 @@ def design_metrics(suspension: Suspension, force: SquareWave = SquareWave(), tol
     >>> round(one.settling_time, 2)
     13.69
     """
-    if not isinstance(suspension, Suspension):
-        raise TypeError(f"`suspension` must be a backpack.Suspension, got {type(suspension).__name__}")
-    _require_square_wave(force)
-    _require_damped(suspension)
+    _check_design(suspension, force)
     tol = check.fraction("tol", tol)
     # both are closed forms: the settling time needs O(designs) memory, the peaks chunk themselves
     peaks = steady_state_peaks(suspension, force, chunk=chunk)

@@ -7,72 +7,41 @@ import numpy as np
 from scipy.special import lambertw
 
 from . import _validation as check
+from . import closed_form
 
 #: `zeta` within this relative distance of 1 counts as critically damped: a
 #: design entered as c = 2 sqrt(k m) lands within a few rounding errors of 1.
 CRITICAL_RTOL = 1e-12
 
 
-def _scalar_or_array(x):
-    x = np.asarray(x, dtype=float)
-    return float(x) if x.ndim == 0 else x
+def _read_only(value):
+    # a float for a single number, else a read-only copy: a frozen design stays frozen
+    value = check.scalar_or_array(value)
+    if isinstance(value, np.ndarray):
+        value = value.copy()
+        value.flags.writeable = False
+    return value
 
 
-@dataclass(frozen=True, eq=False)
-class Suspension:
-    """A backpack on a linear spring and damper: ``m u'' + c u' + k u = F(t)``.
+class _Coefficients:
+    """What every suspension shares: checked fields that broadcast, a shape, indexing."""
 
-    Parameters
-    ----------
-    m : float or array_like
-        Mass of the pack, > 0 (the paper: 3.5 kg).
-    c : float or array_like
-        Damping coefficient, >= 0, in the paper's numbers (it writes N s/mm).
-    k : float or array_like
-        Stiffness, > 0, in the paper's numbers (it writes N/mm).
-
-    The three fields broadcast against each other, so
-    ``Suspension(3.5, c[:, None], k[None, :])`` is a whole grid of designs
-    whose properties have the broadcast shape `shape`.
-
-    The model is unit-agnostic: numbers go in as they are. With the paper's
-    mixture (kg beside N/mm) the system that is solved is the one whose
-    coefficients are those plain numbers; `backpack.units` converts to SI.
-
-    Examples
-    --------
-    >>> from backpack import Suspension
-    >>> s = Suspension(3.5, 2.0, 5.0)
-    >>> round(s.zeta, 4), s.regime
-    (0.239, 'underdamped')
-    >>> round(s.settling_time(), 2)
-    13.69
-    """
-
-    m: float | np.ndarray
-    c: float | np.ndarray
-    k: float | np.ndarray
+    #: field name -> check (positive, nonnegative), in the order of the constructor
+    FIELDS: dict = {}
 
     def __post_init__(self):
-        m = check.positive("m", self.m)
-        c = check.nonnegative("c", self.c)
-        k = check.positive("k", self.k)
+        values = {name: rule(name, getattr(self, name)) for name, rule in self.FIELDS.items()}
         try:
-            shape = np.broadcast_shapes(m.shape, c.shape, k.shape)
+            shape = np.broadcast_shapes(*(v.shape for v in values.values()))
         except ValueError:
-            raise ValueError(
-                f"`m`, `c` and `k` must broadcast against each other, got shapes "
-                f"{m.shape}, {c.shape} and {k.shape}"
-            ) from None
-        for name, value in (("m", m), ("c", c), ("k", k)):
-            value = _scalar_or_array(value)
-            if isinstance(value, np.ndarray):
-                value = value.copy()
-                value.flags.writeable = False
-            object.__setattr__(self, name, value)
+            names = [f"`{n}`" for n in values]
+            shapes = [str(v.shape) for v in values.values()]
+            raise ValueError(f"{', '.join(names[:-1])} and {names[-1]} must broadcast against each other, "
+                             f"got shapes {', '.join(shapes[:-1])} and {shapes[-1]}") from None
+        for name, value in values.items():
+            object.__setattr__(self, name, _read_only(value))
         object.__setattr__(self, "_shape", shape)
 
-    # -- shape ---------------------------------------------------------------
     @property
     def shape(self) -> tuple:
         """Broadcast shape of the design grid (``()`` for one design)."""
@@ -82,50 +51,95 @@ class Suspension:
     def size(self) -> int:
         return int(np.prod(self._shape, dtype=int))
 
-    def broadcast(self) -> "Suspension":
-        """The same designs with each field expanded to the full grid shape."""
-        m, c, k = np.broadcast_arrays(*(np.asarray(x, float) for x in (self.m, self.c, self.k)))
-        return Suspension(m.copy(), c.copy(), k.copy()) if self.shape else self
+    def coefficients(self, shape: tuple | None = None) -> tuple:
+        """The fields as float arrays broadcast to `shape` (default `shape`), in `FIELDS` order.
 
-    def __getitem__(self, index) -> "Suspension":
+        The one place where a design's coefficients are broadcast; the arrays
+        are read-only views.
+        """
+        shape = self._shape if shape is None else shape
+        return tuple(np.broadcast_to(np.asarray(getattr(self, name), float), shape) for name in self.FIELDS)
+
+    def broadcast(self):
+        """The same designs with each field expanded to the full grid shape."""
+        return type(self)(*(x.copy() for x in self.coefficients())) if self.shape else self
+
+    def __getitem__(self, index):
         """One design or a sub-grid, indexed like an array of shape `shape`."""
-        m, c, k = (np.broadcast_to(np.asarray(x, float), self.shape)[index] for x in (self.m, self.c, self.k))
-        return Suspension(m, c, k)
+        return type(self)(*(x[index] for x in self.coefficients()))
+
+    def rates(self, shape: tuple | None = None) -> tuple:
+        """(sigma, q, omega0^2) of the linear part, arrays broadcast to `shape` (`backpack.closed_form.rates`)."""
+        m, c, k = self.coefficients(shape)[:3]
+        return closed_form.rates(m, c, k)
 
     def __repr__(self) -> str:
         if not self.shape:
-            return f"Suspension(m={self.m:g}, c={self.c:g}, k={self.k:g})"
-        return f"Suspension(grid of shape {self.shape})"
+            fields = ", ".join(f"{name}={getattr(self, name):g}" for name in self.FIELDS)
+            return f"{type(self).__name__}({fields})"
+        return f"{type(self).__name__}(grid of shape {self.shape})"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Suspension(_Coefficients):
+    """A backpack on a linear spring and damper: ``m u'' + c u' + k u = F(t)``.
+
+    Parameters
+    ----------
+    m : float or array_like
+        Mass of the pack, > 0 (the paper: 3.5 kg).
+    c : float or array_like
+        Damping coefficient, >= 0 (the paper's numbers, read as N s/m).
+    k : float or array_like
+        Stiffness, > 0 (the paper's numbers, read as N/m).
+
+    The three fields broadcast against each other, so
+    ``Suspension(3.5, c[:, None], k[None, :])`` is a whole grid of designs
+    whose properties have the broadcast shape `shape`; indexing picks designs.
+
+    The model is unit-agnostic: numbers go in as they are. The compendium
+    reads the paper's plain numbers as one SI system; `backpack.units`
+    converts the N/mm the paper writes.
+
+    Examples
+    --------
+    >>> from backpack import Suspension
+    >>> s = Suspension(3.5, 2.0, 5.0)
+    >>> round(s.zeta, 4), s.regime
+    (0.239, 'underdamped')
+    >>> round(s.settling_time(), 2)
+    13.69
+    >>> round(s.damped_period, 3)
+    5.414
+    """
+
+    m: float | np.ndarray
+    c: float | np.ndarray
+    k: float | np.ndarray
+
+    FIELDS = {"m": check.positive, "c": check.nonnegative, "k": check.positive}
 
     # -- characteristic numbers ------------------------------------------------
-    def _full(self, x):
-        # a number that depends on only some of m, c, k still has the grid's shape
-        return _scalar_or_array(np.array(np.broadcast_to(x, self._shape), dtype=float))
-
     @property
     def omega0(self):
         """Undamped natural frequency sqrt(k / m), rad/s."""
-        return self._full(np.sqrt(np.divide(self.k, self.m)))
+        return check.scalar_or_array(np.sqrt(self.rates()[2]))
 
     @property
     def zeta(self):
         """Damping ratio c / (2 sqrt(k m)); the paper writes it xi and zeta."""
-        return _scalar_or_array(np.divide(self.c, 2.0 * np.sqrt(np.multiply(self.k, self.m))))
+        m, c, k = self.coefficients()
+        return check.scalar_or_array(c / (2.0 * np.sqrt(k * m)))
 
     @property
     def sigma(self):
         """Decay rate of the free response's envelope, zeta omega0 = c / (2 m), 1/s."""
-        return self._full(np.divide(self.c, 2.0 * np.asarray(self.m)))
+        return check.scalar_or_array(self.rates()[0])
 
     @property
     def discriminant(self):
-        """``(c^2 - 4 k m) / (4 m^2)`` = omega0^2 (zeta^2 - 1): < 0 oscillates, > 0 does not.
-
-        Computed from c, k and m directly, so its sign is reliable even next to
-        critical damping.
-        """
-        c, k, m = (np.asarray(x, float) for x in (self.c, self.k, self.m))
-        return _scalar_or_array((c * c - 4.0 * k * m) / (4.0 * m * m))
+        """``(c^2 - 4 k m) / (4 m^2)`` = omega0^2 (zeta^2 - 1): < 0 oscillates, > 0 does not."""
+        return check.scalar_or_array(self.rates()[1])
 
     @property
     def omega_d(self):
@@ -134,7 +148,14 @@ class Suspension:
         Critically damped and overdamped designs do not oscillate; for them
         `omega_d` is 0.0 (not NaN), so grids stay plottable.
         """
-        return _scalar_or_array(np.sqrt(np.maximum(-np.asarray(self.discriminant), 0.0)))
+        return check.scalar_or_array(np.sqrt(np.maximum(-self.rates()[1], 0.0)))
+
+    @property
+    def damped_period(self):
+        """2 pi / omega_d, s; ``inf`` for a design that does not oscillate."""
+        wd = np.asarray(self.omega_d)
+        with np.errstate(divide="ignore"):
+            return check.scalar_or_array(np.where(wd > 0, 2.0 * np.pi / np.where(wd > 0, wd, 1.0), np.inf))
 
     @property
     def regime(self):
@@ -149,9 +170,8 @@ class Suspension:
     @property
     def eigenvalues(self):
         """The two roots of m s^2 + c s + k = 0, complex, stacked on a last axis of length 2."""
-        sig = np.asarray(self.sigma, float)
-        root = np.sqrt(np.asarray(self.discriminant, float).astype(complex))
-        return np.stack(np.broadcast_arrays(-sig - root, -sig + root), axis=-1)
+        sigma, q, _ = self.rates()
+        return closed_form.eigenvalues(sigma, q)
 
     # -- settling ----------------------------------------------------------------
     def settling_time(self, tol: float = 0.02):
@@ -187,8 +207,7 @@ class Suspension:
         the stability notebook for what that means in a design map.
         """
         tol = check.fraction("tol", tol)
-        sig = np.asarray(self.sigma, float)
-        q = np.asarray(self.discriminant, float)
+        sig, q, w2 = self.rates()
         with np.errstate(divide="ignore", invalid="ignore"):
             t_under = np.where(sig > 0, np.log(1.0 / tol) / sig, np.inf)
         out = np.broadcast_to(t_under, self.shape).copy()
@@ -196,9 +215,8 @@ class Suspension:
         if np.any(mono):
             r = np.broadcast_to(np.sqrt(np.maximum(q, 0.0)), self.shape)[mono]
             s = np.broadcast_to(sig, self.shape)[mono]
-            w2 = np.broadcast_to(np.asarray(self.omega0) ** 2, self.shape)[mono]
-            out[mono] = _monotone_settling(s, r, w2, tol)
-        return _scalar_or_array(out)
+            out[mono] = _monotone_settling(s, r, w2[mono], tol)
+        return check.scalar_or_array(out)
 
 
 def _monotone_settling(sigma, r, omega0_sq, tol):
@@ -225,3 +243,67 @@ def _monotone_settling(sigma, r, omega0_sq, tol):
         lo = np.where(above, mid, lo)
         hi = np.where(above, hi, mid)
     return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class CubicSuspension(_Coefficients):
+    """A suspension with cubic stiffening and cubic damping terms.
+
+    The force the suspension applies to the trunk (and, reversed, to the pack)
+    at a stretch z and stretch rate z' is
+
+        F = k z + k3 z^3 + c z' + c3 z'^3.
+
+    Parameters
+    ----------
+    m : float or array_like
+        Pack mass, kg, > 0.
+    c : float or array_like
+        Linear damping, N s/m, >= 0.
+    k : float or array_like
+        Linear stiffness, N/m, > 0.
+    k3 : float or array_like, optional
+        Cubic stiffness, N/m^3, >= 0 (default 0).
+    c3 : float or array_like, optional
+        Cubic damping, N s^3/m^3, >= 0 (default 0).
+
+    The fields broadcast against each other and index like `Suspension`'s.
+    Softening (k3 < 0) and negative damping are refused: a softening cubic
+    spring stops restoring beyond |z| = sqrt(k / |k3|) and the pack escapes,
+    which no real pack does. With k3 = c3 = 0 the model is the linear one,
+    `linear`.
+
+    References
+    ----------
+    Ren, L., Jones, R. K. & Howard, D. (2005). Dynamic analysis of load
+    carriage biomechanics during level walking. J. Biomech. 38, 853-863:
+    cubic polynomials in the relative displacement and velocity for military
+    pack suspensions.
+
+    Examples
+    --------
+    >>> from backpack import CubicSuspension
+    >>> s = CubicSuspension(5.0, 6.6, 870.0, k3=2.0e6)
+    >>> s.linear
+    Suspension(m=5, c=6.6, k=870)
+    >>> round(float(s.tangent_stiffness(0.02)), 1)   # k + 3 k3 z^2 at 2 cm
+    3270.0
+    """
+
+    m: float | np.ndarray
+    c: float | np.ndarray
+    k: float | np.ndarray
+    k3: float | np.ndarray = 0.0
+    c3: float | np.ndarray = 0.0
+
+    FIELDS = {"m": check.positive, "c": check.nonnegative, "k": check.positive,
+              "k3": check.nonnegative, "c3": check.nonnegative}
+
+    @property
+    def linear(self) -> Suspension:
+        """The linear part, ``Suspension(m, c, k)`` (its shape may be smaller than `shape`)."""
+        return Suspension(self.m, self.c, self.k)
+
+    def tangent_stiffness(self, z):
+        """k + 3 k3 z^2: the slope of the restoring force at a stretch `z` (m), N/m."""
+        return check.scalar_or_array(np.asarray(self.k) + 3.0 * np.asarray(self.k3) * np.square(z))

@@ -17,12 +17,13 @@ MASS = 3.5
 STEP = 0.02
 #: initial conditions u(0), u'(0)
 U0, V0 = 0.0, 1.0
+#: length of the records of Figures 2 and 3, s
+T_END = 40.0
 #: Figure 2(a)/3(a): c fixed, k varied
 FIXED_C = 2.0
 K_VALUES = (5.0, 10.0, 15.0, 20.0)
 #: Figure 2(b)/3(b) and the discussion: k fixed (Fig. 2(b)'s caption says 2), c varied
 FIXED_K = 5.0
-FIXED_K_FIG2B_CAPTION = 2.0
 C_VALUES = (2.0, 1.0, 0.2, 0.02)
 #: the design the paper recommends
 RECOMMENDED = (2.0, 5.0)  # (c, k)

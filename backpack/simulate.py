@@ -1,71 +1,39 @@
-"""The front door: `simulate` checks its arguments once and hands them to a solver."""
+"""The front doors: check the arguments, look the method up, call the solver, wrap the result.
+
+`simulate` solves the paper's problem, a force on the pack; `simulate_base`
+the pack on the moving trunk (base excitation). Both hand the solver the same
+`backpack.solvers.problem.Problem`, so every method serves both.
+
+Base excitation, in SI units: the trunk moves vertically as y(t); the pack, of
+mass m, hangs on the suspension and moves as x(t). With both measured from the
+static equilibrium under the pack's weight, the weight drops out and
+``m x'' + c (x' - y') + k (x - y) = 0``. In the stretch z = x - y, which needs
+only the trunk's acceleration,
+
+    m z'' + c z' + k z (+ c3 z'^3 + k3 z^3) = -m y''(t),
+
+that is the forced model per unit mass with the input y'' and scale -1. The
+cubic terms are the form Ren, Jones & Howard (2005) used for military pack
+suspensions (`CubicSuspension`).
+
+References
+----------
+.. [1] Ren, L., Jones, R. K. & Howard, D. (2005). Dynamic analysis of load
+   carriage biomechanics during level walking. J. Biomech. 38, 853-863.
+   doi:10.1016/j.jbiomech.2004.04.030
+.. [2] Rao, S. S. (2011). Mechanical Vibrations, 5th ed., Sec. 3.6.2. Pearson.
+"""
 from __future__ import annotations
 
 import numpy as np
 
 from . import _validation as check
 from .forcing import PAPER_FORCE, SquareWave
-from .model import Suspension
-from .response import Response
-from .solvers import analytic, exact, reference, rk4
-
-#: method name -> solver; each takes (suspension, t, force, u0, v0, shape) and returns (u, v)
-METHODS = {
-    "rk4": rk4.solve,
-    "analytic": analytic.solve,
-    "exact": exact.solve,
-    "scipy": reference.solve,
-}
-
-
-def _check_force(force, t, method):
-    if not callable(force):
-        raise TypeError(f"`force` must be a callable F(t), got {force!r}")
-    if method == "analytic" and not (isinstance(force, SquareWave) and not force.is_exact):
-        raise ValueError(
-            f"method 'analytic' needs a truncated series, `force=SquareWave(harmonics=N)`, got {force!r}"
-            + (" (use method='exact' for the exact square wave)" if isinstance(force, SquareWave) else "")
-        )
-    if method == "exact" and not (isinstance(force, SquareWave) and force.is_exact):
-        raise ValueError(
-            f"method 'exact' needs the exact square wave, `force=SquareWave()` (harmonics=None), got {force!r}"
-            + (" (use method='analytic' for a truncated series)" if isinstance(force, SquareWave) else "")
-        )
-    if isinstance(force, SquareWave):
-        return
-    probe = t[: min(t.size, 8)]
-    try:
-        out = np.asarray(force(probe))
-    except Exception as exc:
-        raise ValueError(f"`force` failed when called with an array of times: {exc!r}") from exc
-    if out.shape != probe.shape:
-        raise ValueError(
-            f"`force` must return an array shaped like its argument (vectorised over t): "
-            f"called with shape {probe.shape}, it returned shape {out.shape}"
-        )
-    if out.dtype.kind not in "iuf":
-        raise TypeError(f"`force` must return real numbers, got dtype {out.dtype}")
-
-
-def _checked_force(force):
-    """Wrap a user's force so that any non-finite value it produces is reported, not integrated."""
-    if isinstance(force, SquareWave):
-        return force
-
-    def checked(t):
-        out = np.asarray(force(t), float)
-        if out.shape != np.shape(t):
-            raise ValueError(f"`force` returned shape {out.shape} for times of shape {np.shape(t)}")
-        if not np.all(np.isfinite(out)):
-            bad = np.flatnonzero(~np.isfinite(out.ravel()))[0]
-            raise ValueError(f"`force` must be finite, got {out.ravel()[bad]!r} at t = {np.ravel(t)[bad]!r}")
-        return out
-
-    checked.discontinuities = getattr(force, "discontinuities", None)
-    if checked.discontinuities is None:
-        del checked.discontinuities
-    checked.__wrapped__ = force
-    return checked
+from .model import CubicSuspension, Suspension
+from .results import BaseResponse, Response
+from .solvers import METHODS
+from .solvers.problem import Problem
+from .trunk import TrunkMotion
 
 
 def time_grid(t_end: float, h: float, t0: float = 0.0) -> np.ndarray:
@@ -98,6 +66,45 @@ def _check_keep(keep):
     if not keep or any(name not in ("u", "v") for name in keep):
         raise ValueError(f"`keep` must name one or both of 'u' and 'v', got {keep!r}")
     return keep
+
+
+def _check_callable(force, t):
+    """A user's F(t) must be vectorised over t and return real numbers."""
+    if not callable(force):
+        raise TypeError(f"`force` must be a callable F(t), got {force!r}")
+    if isinstance(force, SquareWave):
+        return
+    probe = t[: min(t.size, 8)]
+    try:
+        out = np.asarray(force(probe))
+    except Exception as exc:
+        raise ValueError(f"`force` failed when called with an array of times: {exc!r}") from exc
+    if out.shape != probe.shape:
+        raise ValueError(
+            f"`force` must return an array shaped like its argument (vectorised over t): "
+            f"called with shape {probe.shape}, it returned shape {out.shape}"
+        )
+    if out.dtype.kind not in "iuf":
+        raise TypeError(f"`force` must return real numbers, got dtype {out.dtype}")
+
+
+def _run(suspension, t, u0, v0, method, keep, u0_name, make_problem):
+    """What both front doors share: checks of t, the initial state and the method; the call."""
+    check.choice("method", method, METHODS)
+    t = check.time_grid(t)
+    u0 = check.finite(u0_name, u0)
+    v0 = check.finite("v0", v0)
+    try:
+        shape = np.broadcast_shapes(suspension.shape, u0.shape, v0.shape)
+    except ValueError:
+        raise ValueError(
+            f"`{u0_name}` (shape {u0.shape}) and `v0` (shape {v0.shape}) must broadcast with the "
+            f"suspension grid (shape {suspension.shape})"
+        ) from None
+    keep = _check_keep(keep)
+    problem = make_problem(t, shape)
+    u, v = METHODS[method](problem, t, u0, v0, keep)
+    return t, (u if "u" in keep else None), (v if "v" in keep else None)
 
 
 def simulate(suspension, t, force=PAPER_FORCE, u0=0.0, v0=1.0, method="rk4", keep=("u", "v")):
@@ -153,23 +160,83 @@ def simulate(suspension, t, force=PAPER_FORCE, u0=0.0, v0=1.0, method="rk4", kee
     """
     if not isinstance(suspension, Suspension):
         raise TypeError(f"`suspension` must be a backpack.Suspension, got {type(suspension).__name__}")
-    check.choice("method", method, METHODS)
-    t = check.time_grid(t, evenly_spaced=(method == "rk4"))
-    u0 = check.finite("u0", u0)
-    v0 = check.finite("v0", v0)
-    try:
-        shape = np.broadcast_shapes(suspension.shape, u0.shape, v0.shape)
-    except ValueError:
-        raise ValueError(
-            f"`u0` (shape {u0.shape}) and `v0` (shape {v0.shape}) must broadcast with the "
-            f"suspension grid (shape {suspension.shape})"
-        ) from None
-    _check_force(force, t, method)
-    keep = _check_keep(keep)
-    solver = METHODS[method]
-    if method == "rk4":
-        u, v = solver(suspension, t, _checked_force(force), u0, v0, shape, keep=keep)
-    else:
-        u, v = solver(suspension, t, _checked_force(force), u0, v0, shape)
-        u, v = (u if "u" in keep else None), (v if "v" in keep else None)
+
+    def problem(t, shape):
+        _check_callable(force, t)
+        jumps = force.discontinuities if isinstance(force, SquareWave) else None
+        m = suspension.coefficients(shape)[0]
+        return Problem(suspension, shape, force, force, m, "force", "value", jumps)
+
+    t, u, v = _run(suspension, t, u0, v0, method, keep, "u0", problem)
     return Response(t=t, u=u, v=v, suspension=suspension, force=force, method=method)
+
+
+def simulate_base(suspension, t, trunk, u0=0.0, v0=0.0, method: str = "rk4") -> BaseResponse:
+    """Response of the pack(s) to the trunk's vertical motion, from initial conditions at ``t[0]``.
+
+    Parameters
+    ----------
+    suspension : Suspension or CubicSuspension
+        One design or a grid of them, in SI units (kg, N s/m, N/m; see
+        `backpack.units.paper_to_si` for the paper's N/mm).
+    t : array_like, shape (nt,)
+        Output times in s: 1-D, finite, strictly increasing, at least two;
+        evenly spaced for ``"rk4"`` (the step is ``t[1] - t[0]``). For a
+        `SampledTrunk` they must lie within its samples.
+    trunk : TrunkMotion
+        The trunk's motion: `HarmonicTrunk` or `SampledTrunk`.
+    u0, v0 : float or array_like, optional
+        Stretch z (m) and stretch rate z' (m/s) at ``t[0]``. The default
+        0, 0 is the pack at its static equilibrium, moving with the trunk.
+        Arrays broadcast with the suspension grid.
+    method : {"rk4", "scipy", "analytic"}, optional
+        ``"rk4"``: fixed-step classical RK4 (the exact step map for a linear
+        `Suspension`, stage by stage for a `CubicSuspension`), the step first
+        checked against RK4's stability limit, and for the cubic model again
+        against the stiffest linearisation reached. ``"scipy"``:
+        `scipy.integrate.solve_ivp` (DOP853, rtol 1e-10, atol 1e-12).
+        ``"analytic"``: the closed form; needs a linear `Suspension` and a
+        `HarmonicTrunk`.
+
+    Returns
+    -------
+    BaseResponse
+        ``u`` (= ``z``) and ``v`` (= ``zdot``) of shape ``shape + (nt,)``,
+        and the derived outputs.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For an argument out of its domain, named in the message (a
+        non-finite trunk signal as a problem of `trunk`); ValueError for an
+        RK4 step beyond the stability limit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from backpack import HarmonicTrunk, Suspension, simulate_base
+    >>> t = np.linspace(0.0, 5.0, 5001)                      # h = 1 ms
+    >>> trunk = HarmonicTrunk(0.025, 1.95)
+    >>> r = simulate_base(Suspension(3.5, 2000.0, 5000.0), t, trunk)
+    >>> r.z.shape, r.interface_force.shape
+    ((5001,), (5001,))
+    >>> a = simulate_base(Suspension(3.5, 2000.0, 5000.0), t, trunk, method="analytic")
+    >>> bool(np.max(np.abs(r.z - a.z)) < 1e-9)
+    True
+    """
+    if not isinstance(suspension, (Suspension, CubicSuspension)):
+        raise TypeError(
+            f"`suspension` must be a backpack.Suspension or CubicSuspension, got {type(suspension).__name__}"
+        )
+    if not isinstance(trunk, TrunkMotion):
+        raise TypeError(
+            f"`trunk` must be a trunk motion (HarmonicTrunk, SampledTrunk or read_trunk_csv's result), "
+            f"got {type(trunk).__name__}"
+        )
+
+    def problem(t, shape):
+        trunk.check_covers(t)
+        return Problem(suspension, shape, trunk, trunk.acceleration, -1.0, "trunk", "acceleration")
+
+    t, u, v = _run(suspension, t, u0, v0, method, ("u", "v"), "u0", problem)
+    return BaseResponse(t=t, u=u, v=v, suspension=suspension, trunk=trunk, method=method)

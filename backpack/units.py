@@ -6,7 +6,7 @@ numbers 3.5, 2 and 5. Taken at their stated units, those coefficients are a
 thousand times larger in SI (1 N/mm = 1000 N/m, 1 N s/mm = 1000 N s/m), which
 is a different and much stiffer system (see the walking notebook).
 
-Everything in `backpack.trunk` and `backpack.base_excitation` takes SI: kg,
+Everything in `backpack.trunk`, `simulate_base` and `backpack.frequency` takes SI: kg,
 N/m, N s/m, m, s (and Hz for frequencies). `paper_to_si` is the one place
 where the paper's units are converted.
 """

@@ -12,7 +12,7 @@ from backpack.base_excitation import (
     simulate_base,
     transmissibility,
 )
-from backpack.trunk import HarmonicTrunk, SampledTrunk, read_trunk_csv, write_trunk_csv
+from backpack.trunk import HarmonicTrunk, SampledTrunk, TrunkMotion, read_trunk_csv, write_trunk_csv
 from backpack.units import G, PER_MM, paper_to_si
 
 #: three regimes: the paper's design in SI (overdamped, zeta 7.6), a suspended-load pack
@@ -41,7 +41,7 @@ def test_closed_form_satisfies_the_equation_of_motion(name):
     """The closed form is checked against the ODE itself, not only against the integrators."""
     s = DESIGNS[name]
     t = grid_t(0.5, 1e-5)
-    r = simulate_base(s, t, GAIT, z0=0.003, v0=-0.05, method="analytic")
+    r = simulate_base(s, t, GAIT, u0=0.003, v0=-0.05, method="analytic")
     assert r.z[0] == pytest.approx(0.003, abs=1e-15) and r.zdot[0] == pytest.approx(-0.05, abs=1e-14)
     np.testing.assert_allclose(np.gradient(r.z, t, edge_order=2), r.zdot, atol=3e-5 * np.abs(r.zdot).max())
     # m z'' = -(c z' + k z) - m y'': a central difference errs by (lambda h)^2 / 6 of the
@@ -100,7 +100,7 @@ def test_grid_equals_designs_one_by_one():
 
 def test_initial_conditions_broadcast():
     z0 = np.array([0.0, 0.01])
-    r = simulate_base(SUSPENDED, grid_t(1.0), GAIT, z0=z0, method="rk4")
+    r = simulate_base(SUSPENDED, grid_t(1.0), GAIT, u0=z0, method="rk4")
     assert r.shape == (2,)
     np.testing.assert_array_equal(r.z[:, 0], z0)
 
@@ -253,7 +253,7 @@ def test_cubic_stiffening_raises_the_free_vibration_frequency():
     s = CubicSuspension(m, 0.0, k, k3=k3)
     still = HarmonicTrunk(0.0, 1.0)
     t = grid_t(3.0, 1e-4)
-    r = simulate_base(s, t, still, z0=amp, method="rk4")
+    r = simulate_base(s, t, still, u0=amp, method="rk4")
     crossings = t[:-1][(r.z[:-1] > 0) & (r.z[1:] <= 0)]
     period = np.diff(crossings).mean()
     w_hb = np.sqrt((k + 0.75 * k3 * amp**2) / m)
@@ -296,7 +296,7 @@ def test_cubic_stiffening_past_stability_raises():
     t = grid_t(2.0, 1e-2)
     simulate_base(CubicSuspension(5.0, 13.2, 870.0), t, GAIT, method="rk4")   # linear part: fine
     with pytest.raises(ValueError, match="cubic terms"):
-        simulate_base(s, t, GAIT, z0=0.05, method="rk4")
+        simulate_base(s, t, GAIT, u0=0.05, method="rk4")
 
 
 # -- sampled input ---------------------------------------------------------------------------------
@@ -343,16 +343,16 @@ def test_sampled_trunk_must_cover_the_time_grid(tmp_path):
 @pytest.mark.parametrize("kwargs, exc, words", [
     (dict(suspension="stiff"), TypeError, "`suspension` must be a backpack.Suspension or CubicSuspension, got str"),
     (dict(trunk=lambda t: t), TypeError, "`trunk` must be a trunk motion"),
-    (dict(method="euler"), ValueError, "`method` must be one of \\['analytic', 'rk4', 'scipy'\\], got 'euler'"),
+    (dict(method="euler"), ValueError, "`method` must be one of \\['analytic', 'exact', 'rk4', 'scipy'\\], got 'euler'"),
     (dict(t=np.array([0.0, 0.1, 0.3])), ValueError, "`t` must be evenly spaced"),
-    (dict(z0=np.nan), ValueError, "`z0` must be finite"),
+    (dict(u0=np.nan), ValueError, "`u0` must be finite"),
     (dict(suspension=Suspension(5.0, 1.0, [690.0, 870.0, 1050.0]), v0=np.ones(4)), ValueError,
      "`v0` \\(shape \\(4,\\)\\) must broadcast with the suspension grid \\(shape \\(3,\\)\\)"),
     (dict(suspension=CubicSuspension(5.0, 1.0, 870.0), method="analytic"), TypeError, "needs a linear"),
     (dict(trunk=SampledTrunk(np.linspace(0, 1, 11), np.zeros(11)), method="analytic"), TypeError,
      "needs a HarmonicTrunk"),
-    (dict(suspension=Suspension(1.0, 0.0, (2 * np.pi * 1.95) ** 2), trunk=HarmonicTrunk(0.02, 1.95),
-          method="analytic"), ValueError, "undamped design"),
+    (dict(method="exact"), ValueError, "method 'exact' needs the exact square wave, `force=SquareWave\\(\\)` "
+         "\\(harmonics=None\\), got `trunk` = HarmonicTrunk"),
 ])
 def test_simulate_base_bad_input(kwargs, exc, words):
     args = dict(suspension=SUSPENDED, t=grid_t(1.0), trunk=GAIT, method="rk4")
@@ -385,3 +385,36 @@ def test_paper_to_si():
         paper_to_si(3.5, 2.0, -5.0)
     with pytest.raises(TypeError, match="`c` must be a real number"):
         paper_to_si(3.5, "2 N s/mm", 5.0)
+
+
+class _Glitch(TrunkMotion):
+    """A trunk signal that is lost (NaN) from t = 0.5 s on, as a faulty recording might be."""
+
+    def acceleration(self, t):
+        t = np.asarray(t, float)
+        return np.where(t >= 0.5, np.nan, 0.0)
+
+
+@pytest.mark.parametrize("method", ["rk4", "scipy"])
+def test_a_nan_in_the_trunk_signal_is_reported_as_a_trunk_problem(method):
+    s = Suspension(5.0, 13.2, 870.0)
+    with pytest.raises(ValueError, match=r"^the acceleration of `trunk` must be finite, got nan at t = 0\.[5-9]\d*$"):
+        simulate_base(s, grid_t(1.0), _Glitch(), method=method)
+    cubic = CubicSuspension(5.0, 13.2, 870.0, k3=1e5)
+    with pytest.raises(ValueError, match=r"^the acceleration of `trunk` must be finite, got nan at t = 0\.[5-9]\d*$"):
+        simulate_base(cubic, grid_t(1.0), _Glitch(), method=method)
+
+
+def test_undamped_resonance_has_the_secular_closed_form():
+    # driven exactly at its natural frequency, an undamped pack's stretch grows like t: the closed
+    # form's secular term must agree with the integrators (no steady state exists)
+    s = Suspension(1.0, 0.0, (2 * np.pi * 1.95) ** 2)
+    trunk = HarmonicTrunk(0.02, 1.95)
+    t = grid_t(2.0, 1e-3)
+    exact = simulate_base(s, t, trunk, method="analytic")
+    ref = simulate_base(s, t, trunk, method="scipy")
+    scale = np.abs(exact.z).max()
+    # DOP853 at rtol 1e-10 over four periods: within 1e-7 of the peak
+    np.testing.assert_allclose(exact.z, ref.z, atol=1e-7 * scale)
+    late, early = np.abs(exact.z[t > 1.5]).max(), np.abs(exact.z[t < 0.5]).max()
+    assert late > 3.0 * early

@@ -91,7 +91,7 @@ def test_step_matrix_is_rk4s_polynomial_of_h_times_the_system_matrix():
         for j in range(1, 5):
             term = term @ hA / j
             P = P + term
-        coef = rk4.step_coefficients(Suspension(m, c, k), h)
+        coef = rk4.step_coefficients(m, c, k, m, h)  # a force: the input's scale is m
         got = np.array([[coef["P00"], coef["P01"]], [coef["P10"], coef["P11"]]], float)
         np.testing.assert_allclose(got, P, rtol=1e-14, atol=1e-16)  # the same polynomial, summed differently
         # its eigenvalues are R(h lambda), lambda the system's eigenvalues

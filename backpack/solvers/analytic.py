@@ -1,70 +1,79 @@
-"""Closed-form response to the truncated Fourier series: the paper's Eq. (2)-(3), corrected.
+"""The closed-form solvers: ``"analytic"`` (a sum of sinusoids) and ``"exact"`` (the true square wave).
 
-Each odd harmonic b_n sin(n t), b_n = 4A/(n pi), has the steady state
+``"analytic"`` -- the paper's Eq. (2)-(3), corrected: the steady state of each
+sinusoid of the input (each odd harmonic b_n sin(n t) of `SquareWave(harmonics=N)`,
+or each term of a `HarmonicTrunk`), secular terms at undamped resonance, plus
+the free response that meets the initial conditions, for every damping regime
+(`backpack.closed_form.sinusoid_response`, `forced_response`). That replaces
+the paper's underdamped-only ``A cos + B sin``.
 
-    u_n = (b_n / m) [(omega0^2 - n^2) sin(n t) - 2 zeta omega0 n cos(n t)] / D_n,
-    D_n = (omega0^2 - n^2)^2 + (2 zeta omega0 n)^2,
-
-which is Eq. (2)'s sum with its ``pi_n`` read as D_n. At undamped resonance
-(c = 0 and omega0 = n) D_n vanishes and the steady state is replaced by the
-secular term ``-(b_n / (2 m n)) t cos(n t)``. The transient is the free
-response (`backpack.free`) that makes the total meet u(t0) = u0, u'(t0) = v0;
-that replaces the paper's underdamped-only ``A cos + B sin`` and holds for
-every damping regime.
+``"exact"`` -- propagation over each half period of `SquareWave()`: there the
+input is a constant, so the motion is the static deflection plus the free
+response from the state at the start of that half period (the closed form of
+the matrix exponential). The state is carried from one switching time to the
+next, and every sample is then evaluated from the switch that precedes it. Up
+to rounding this is the exact solution; it is the reference that the series
+and RK4 are measured against.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..free import free_response
+from .. import closed_form
+from ..forcing import SquareWave
+from ..trunk import HarmonicTrunk
 
 
-def _grid(x, shape):
-    return np.broadcast_to(np.asarray(x, float), shape)[..., None]
+def solve(problem, t, u0, v0, keep):
+    """Method ``"analytic"``: a truncated `SquareWave` series or a `HarmonicTrunk`, linear designs."""
+    problem.require_linear("analytic")
+    src = problem.source
+    scale = np.asarray(problem.scale, float)[..., None]
+    if isinstance(src, HarmonicTrunk):
+        # f = y'' = sum of -omega^2 A sin(omega t + phi)
+        omega, phase, amplitude = src.omega, src.phase, -src.omega ** 2 * src.amplitude / scale
+    else:
+        on_trunk = problem.name == "trunk"
+        hint = ("use 'rk4' or 'scipy' for a sampled signal" if on_trunk else
+                "use method='exact' for the exact square wave" if isinstance(src, SquareWave) else "")
+        problem.require("analytic", isinstance(src, SquareWave) and not src.is_exact,
+                        "a HarmonicTrunk" if on_trunk else "a truncated series, `force=SquareWave(harmonics=N)`",
+                        hint, error=TypeError if on_trunk else ValueError)
+        omega, phase, amplitude = src.harmonic_numbers, 0.0, src.coefficients / scale
+    sigma, q, w2 = problem.rates
+    particular = closed_form.sinusoid_response(sigma, w2, amplitude, omega, phase, t)
+    return closed_form.forced_response(sigma, q, w2, particular, np.broadcast_to(u0, problem.shape),
+                                       np.broadcast_to(v0, problem.shape), t)
 
 
-def harmonic_terms(suspension, force, shape):
-    """Per-harmonic quantities on a trailing axis: n, b_n, (w2 - n^2), g n, D_n, resonant mask."""
-    n = force.harmonic_numbers
-    b = force.coefficients
-    m, c, k = (_grid(x, shape) for x in (suspension.m, suspension.c, suspension.k))
-    w2 = k / m
-    detune = w2 - n * n
-    gn = (c / m) * n
-    D = detune * detune + gn * gn
-    resonant = (c == 0) & (np.abs(detune) <= 64 * np.finfo(float).eps * n * n)
-    return n, b, m, detune, gn, D, resonant
+def solve_exact(problem, t, u0, v0, keep):
+    """Method ``"exact"``: the exact square wave `SquareWave()`, linear designs."""
+    problem.require_linear("exact")
+    src = problem.source
+    problem.require("exact", isinstance(src, SquareWave) and src.is_exact,
+                    "the exact square wave, `force=SquareWave()` (harmonics=None)",
+                    "use method='analytic' for a truncated series" if isinstance(src, SquareWave) else "")
+    sigma, q, w2 = problem.rates
+    scale = np.broadcast_to(np.asarray(problem.scale, float), problem.shape)
 
+    starts = np.concatenate(([t[0]], src.discontinuities(t[0], t[-1])))
+    # level of the input on each piece, read at its midpoint to avoid the jump itself
+    ends = np.append(starts[1:], t[-1] if t[-1] > starts[-1] else starts[-1] + src.half_period)
+    level = problem.input(0.5 * (starts + ends))
 
-def particular(suspension, force, t, shape):
-    """The series' particular solution (steady state, plus secular terms at resonance).
+    u_start = np.empty(problem.shape + starts.shape)
+    v_start = np.empty(problem.shape + starts.shape)
+    u_start[..., 0] = u0
+    v_start[..., 0] = v0
+    for j in range(1, starts.size):
+        us = level[j - 1] / (scale * w2)
+        du, dv = closed_form.free_response(sigma, q, w2, u_start[..., j - 1] - us, v_start[..., j - 1],
+                                           starts[j] - starts[j - 1])
+        u_start[..., j] = us + du
+        v_start[..., j] = dv
 
-    Returns ``(u_p, v_p)`` of shape ``shape + t.shape`` for a 1-D `t`.
-    """
-    n, b, m, detune, gn, D, resonant = harmonic_terms(suspension, force, shape)
-    safe_D = np.where(resonant, 1.0, D)
-    amp = b / m  # shape + (N,)
-    cu = np.where(resonant, 0.0, amp * detune / safe_D)   # sin coefficient of u
-    su = np.where(resonant, 0.0, -amp * gn / safe_D)      # cos coefficient of u
-    sec = np.where(resonant, -amp / (2.0 * n), 0.0)       # t cos(n t) coefficient
-    u = np.zeros(shape + t.shape)
-    v = np.zeros(shape + t.shape)
-    for j in range(n.size):  # one harmonic at a time: memory stays at the size of u
-        nt = n[j] * t
-        s, co = np.sin(nt), np.cos(nt)
-        a_s, a_c, a_t = cu[..., j:j + 1], su[..., j:j + 1], sec[..., j:j + 1]
-        u += a_s * s + a_c * co + a_t * (t * co)
-        v += n[j] * (a_s * co - a_c * s) + a_t * (co - n[j] * t * s)
-    return u, v
-
-
-def solve(suspension, t, force, u0, v0, shape):
-    up, vp = particular(suspension, force, t, shape)
-    m, c, k = (np.broadcast_to(np.asarray(x, float), shape) for x in (suspension.m, suspension.c, suspension.k))
-    du0 = np.broadcast_to(u0, shape) - up[..., 0]
-    dv0 = np.broadcast_to(v0, shape) - vp[..., 0]
-    sigma = c / (2 * m)
-    q = (c * c - 4 * k * m) / (4 * m * m)
-    uh, vh = free_response(sigma[..., None], q[..., None], (k / m)[..., None],
-                           du0[..., None], dv0[..., None], t - t[0])
-    return up + uh, vp + vh
+    piece = np.searchsorted(starts, t, side="right") - 1
+    us = level[piece] / (scale * w2)[..., None]
+    du, dv = closed_form.free_response(sigma[..., None], q[..., None], w2[..., None],
+                                       u_start[..., piece] - us, v_start[..., piece], t - starts[piece])
+    return us + du, dv

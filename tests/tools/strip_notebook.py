@@ -1,6 +1,6 @@
-"""Helpers for the compendium's pipeline (used by the Makefile, not by the model).
+"""The notebook stripper of the compendium's pipeline (used by the Makefile, not by the model).
 
-``python -m backpack.pipeline strip IN OUT`` writes an executed notebook
+``python tests/tools/strip_notebook.py strip IN OUT`` writes an executed notebook
 without what changes from run to run: papermill's metadata and cell
 timings, execution timestamps, the kernel's version stamps and widgets' random
 model ids. What remains are the inputs and the outputs that nbval compares.
@@ -43,7 +43,7 @@ def strip(notebook: dict) -> dict:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 3 or argv[0] != "strip":
-        print("usage: python -m backpack.pipeline strip IN.ipynb OUT.ipynb", file=sys.stderr)
+        print("usage: python tests/tools/strip_notebook.py strip IN.ipynb OUT.ipynb", file=sys.stderr)
         return 2
     with open(argv[1]) as fh:
         nb = json.load(fh)

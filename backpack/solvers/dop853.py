@@ -1,10 +1,16 @@
-"""An independent cross-check: scipy's adaptive DOP853 with tight tolerances.
+"""Method ``"scipy"``: scipy's adaptive DOP853 with tight tolerances, an independent cross-check.
 
 All designs are integrated together as one system of 2N equations (their
 equations do not couple, so the step control simply follows the fastest
-design). Where the force says where it jumps (`discontinuities`, as the exact
-square wave does), the integration restarts at each jump instead of stepping
-across it.
+design). Linear and cubic suspensions alike; any input. Where the input jumps
+(`Problem.jumps`, as for the exact square wave) the integration restarts at
+each jump instead of stepping across it.
+
+References
+----------
+.. [1] Hairer, E., Norsett, S. P. & Wanner, G. (1993). Solving Ordinary
+   Differential Equations I, 2nd ed., Sec. II.10 (DOP853). Springer.
+   doi:10.1007/978-3-540-78862-1
 """
 from __future__ import annotations
 
@@ -15,18 +21,20 @@ RTOL = 1e-10
 ATOL = 1e-12
 
 
-def solve(suspension, t, force, u0, v0, shape, rtol=RTOL, atol=ATOL):
-    size = int(np.prod(shape, dtype=int))
-    m, c, k = (np.broadcast_to(np.asarray(x, float), shape).ravel() for x in (suspension.m, suspension.c, suspension.k))
+def solve(problem, t, u0, v0, keep, rtol=RTOL, atol=ATOL):
+    """Integrate `problem` to the times `t`; (u, v) of shape ``problem.shape + t.shape``."""
+    shape = problem.shape
+    m, c, k, k3, c3 = (x.ravel() for x in problem.coefficients)
+    scale = np.broadcast_to(np.asarray(problem.scale, float), shape).ravel()
+    size = m.size
     inv_m = 1.0 / m
 
     def rhs(time, y):
         u, v = y[:size], y[size:]
-        f = float(np.asarray(force(np.array([time])), float)[0])
-        return np.concatenate((v, (f - c * v - k * u) * inv_m))
+        f = float(problem.input(np.array([time]))[0])
+        return np.concatenate((v, f / scale - (c * v + c3 * v**3 + k * u + k3 * u**3) * inv_m))
 
-    jumps = getattr(force, "discontinuities", None)
-    cuts = np.asarray(jumps(t[0], t[-1]) if jumps is not None else [], float)
+    cuts = np.asarray(problem.jumps(t[0], t[-1]) if problem.jumps is not None else [], float)
     edges = np.concatenate(([t[0]], cuts, [t[-1]]))
 
     U = np.empty((size, t.size))

@@ -1,0 +1,196 @@
+"""The trunk-signal CSV format: read a `SampledTrunk` from a file, and write one.
+
+The format: UTF-8, comma separated; lines whose first cell starts with ``#``
+are comments (say what the signal is and where it came from) and blank lines
+are skipped; the first other line is the header, with the time column
+`TIME_COLUMN` and one signal column, `DISPLACEMENT_COLUMN` or
+`ACCELERATION_COLUMN` (units in the header, as in the figures' CSVs). Every
+malformed entry is reported with the file, the line and the column.
+"""
+from __future__ import annotations
+
+import csv
+import difflib
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .trunk import MIN_SAMPLES, SampledTrunk
+
+#: column names of the CSV format
+TIME_COLUMN = "t (s)"
+DISPLACEMENT_COLUMN = "y (m)"
+ACCELERATION_COLUMN = "a (m/s^2)"
+
+
+def _suggest(name, header):
+    close = difflib.get_close_matches(name, header, n=1, cutoff=0.4)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _parse_cell(path, line, column, cell):
+    text = cell.strip()
+    if not text:
+        raise ValueError(f"'{path}', line {line}, column '{column}': the cell is empty, expected a number")
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"'{path}', line {line}, column '{column}': {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ValueError(f"'{path}', line {line}, column '{column}': {text!r} is not a finite number")
+    return value
+
+
+def _open_lines(path):
+    if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"`path` must be a file name (str or os.PathLike), got {path!r}")
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"trunk signal file '{path}' does not exist")
+    if not path.is_file():
+        raise ValueError(f"trunk signal file '{path}' is not a regular file (a directory?)")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"trunk signal file '{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    return path, text.splitlines()
+
+
+def read_trunk_csv(path, *, time: str = TIME_COLUMN, displacement: str = DISPLACEMENT_COLUMN,
+                   acceleration: str = ACCELERATION_COLUMN) -> SampledTrunk:
+    """Read a sampled trunk signal from a CSV file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file. UTF-8 text, comma separated. Lines whose first cell starts
+        with ``#`` are comments (say there what the signal is and where it
+        came from) and blank lines are skipped; the first other line is the
+        header.
+    time, displacement, acceleration : str, optional
+        Column names. The file must have the `time` column and exactly one of
+        the `displacement` (m) and `acceleration` (m/s^2) columns; other
+        columns are ignored.
+
+    Returns
+    -------
+    SampledTrunk
+        With ``source`` set to the file name.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    TypeError
+        If `path` is not a file name.
+    ValueError
+        For a directory or non-text file, no header, a missing, misnamed,
+        repeated or ambiguous column, a row with the wrong number of cells,
+        an empty, non-numeric, NaN or infinite cell, times that repeat or go
+        backwards, or fewer than `MIN_SAMPLES` rows. The message names the
+        file, the line and the column.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os
+    >>> from backpack.trunk_csv import read_trunk_csv, write_trunk_csv
+    >>> ts = np.linspace(0.0, 1.0, 11)
+    >>> name = os.path.join(tempfile.mkdtemp(), "trunk.csv")
+    >>> write_trunk_csv(name, ts, 0.02 * np.sin(2 * np.pi * ts), comment="synthetic")
+    >>> read_trunk_csv(name).kind
+    'displacement'
+    """
+    path, lines = _open_lines(path)
+    rows = csv.reader(lines)
+    header, header_line = None, None
+    data = []
+    for line_no, row in enumerate(rows, start=1):
+        if not row or all(not cell.strip() for cell in row) or row[0].lstrip().startswith("#"):
+            continue
+        if header is None:
+            header, header_line = [cell.strip() for cell in row], line_no
+            continue
+        data.append((line_no, row))
+    if header is None:
+        raise ValueError(
+            f"trunk signal file '{path}' has no header row: expected the columns "
+            f"'{time}' and '{displacement}' (or '{acceleration}')"
+        )
+    repeated = sorted({name for name in header if header.count(name) > 1})
+    if repeated:
+        raise ValueError(f"'{path}', line {header_line}: column {repeated[0]!r} appears more than once in the header")
+    if time not in header:
+        raise ValueError(
+            f"'{path}', line {header_line}: no time column '{time}'{_suggest(time, header)}; "
+            f"the header has {header}"
+        )
+    present = [name for name in (displacement, acceleration) if name in header]
+    if not present:
+        others = [name for name in header if name != time]
+        hint = _suggest(displacement, others) or _suggest(acceleration, others)
+        raise ValueError(
+            f"'{path}', line {header_line}: no signal column, expected '{displacement}' (displacement) "
+            f"or '{acceleration}' (acceleration){hint}; the header has {header}"
+        )
+    if len(present) == 2:
+        raise ValueError(
+            f"'{path}', line {header_line}: both '{displacement}' and '{acceleration}' are present; "
+            f"keep one, so that it is clear which signal drives the pack"
+        )
+    signal = present[0]
+    kind = "displacement" if signal == displacement else "acceleration"
+    i_time, i_signal = header.index(time), header.index(signal)
+
+    t, values, lines_of = [], [], []
+    for line_no, row in data:
+        if len(row) != len(header):
+            raise ValueError(
+                f"'{path}', line {line_no}: {len(row)} cells, but the header (line {header_line}) "
+                f"has {len(header)} columns"
+            )
+        t.append(_parse_cell(path, line_no, time, row[i_time]))
+        values.append(_parse_cell(path, line_no, signal, row[i_signal]))
+        lines_of.append(line_no)
+    if len(t) < MIN_SAMPLES:
+        raise ValueError(f"trunk signal file '{path}' has {len(t)} data rows; at least {MIN_SAMPLES} are needed")
+    for j in range(len(t) - 1):
+        if t[j + 1] == t[j]:
+            raise ValueError(
+                f"'{path}', lines {lines_of[j]} and {lines_of[j + 1]}, column '{time}': "
+                f"the time {t[j]!r} is repeated; times must be strictly increasing"
+            )
+        if t[j + 1] < t[j]:
+            raise ValueError(
+                f"'{path}', line {lines_of[j + 1]}, column '{time}': the time {t[j + 1]!r} comes after "
+                f"{t[j]!r} (line {lines_of[j]}); times must be strictly increasing (sort the file)"
+            )
+    return SampledTrunk(np.array(t), np.array(values), kind=kind, source=str(path))
+
+
+def write_trunk_csv(path, t, values, kind: str = "displacement", comment: str | None = None) -> None:
+    """Write a trunk signal in the format `read_trunk_csv` reads.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    t, values : array_like, shape (n,)
+        Times in s and displacement (m) or acceleration (m/s^2).
+    kind : {"displacement", "acceleration"}, optional
+    comment : str, optional
+        Written first, each of its lines prefixed with ``# `` (say where the
+        signal comes from, e.g. that it is synthetic).
+
+    Numbers are written with 17 significant digits, so reading the file
+    back returns the same floats.
+    """
+    trunk = SampledTrunk(t, values, kind=kind)  # validates t and values
+    column = DISPLACEMENT_COLUMN if kind == "displacement" else ACCELERATION_COLUMN
+    with open(path, "w", newline="") as fh:
+        for line in (comment.splitlines() if comment else []):
+            fh.write(f"# {line}\n")
+        writer = csv.writer(fh, lineterminator="\n")
+        writer.writerow([TIME_COLUMN, column])
+        for ti, vi in zip(trunk.t, trunk.values):
+            writer.writerow([f"{ti:.17g}", f"{vi:.17g}"])
