@@ -4,10 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from backpack import Suspension
+from backpack import Suspension, paper
 
 #: the paper's pack: m = 3.5 kg, c = 2, k = 5 (underdamped, zeta = 0.239)
-PAPER = (3.5, 2.0, 5.0)
+PAPER = (paper.MASS, *paper.RECOMMENDED)
+M, K = paper.MASS, paper.RECOMMENDED[1]
 
 
 def _critical_c(m, k):
@@ -17,10 +18,10 @@ def _critical_c(m, k):
 #: (m, c, k) of one design per regime, all with the paper's mass and stiffness
 #: (omega0 = 1.195 rad/s, off every odd harmonic of the forcing, so no resonance)
 REGIMES = {
-    "undamped": (3.5, 0.0, 5.0),
+    "undamped": (M, 0.0, K),
     "underdamped": PAPER,
-    "critical": (3.5, _critical_c(3.5, 5.0), 5.0),
-    "overdamped": (3.5, 3.0 * _critical_c(3.5, 5.0), 5.0),
+    "critical": (M, _critical_c(M, K), K),
+    "overdamped": (M, 3.0 * _critical_c(M, K), K),
 }
 
 
@@ -40,8 +41,8 @@ def regime(request):
 def regime_grid():
     """A 4 x 3 grid: undamped, c = 2, critical and 3x critical rows against k = 1, 5, 20."""
     k = np.array([1.0, 5.0, 20.0])
-    cc = _critical_c(3.5, k)
-    return Suspension(3.5, np.stack([0.0 * cc, np.full(3, 2.0), cc, 3.0 * cc]), k)
+    cc = _critical_c(M, k)
+    return Suspension(M, np.stack([0.0 * cc, np.full(3, 2.0), cc, 3.0 * cc]), k)
 
 
 def _free_closed_form(m, c, k, u0, v0, t):

@@ -25,14 +25,15 @@ def solve(problem, t, u0, v0, keep, rtol=RTOL, atol=ATOL):
     """Integrate `problem` to the times `t`; (u, v) of shape ``problem.shape + t.shape``."""
     shape = problem.shape
     m, c, k, k3, c3 = (x.ravel() for x in problem.coefficients)
-    scale = np.broadcast_to(np.asarray(problem.scale, float), shape).ravel()
+    # the input as a force on each pack: m / scale is exactly 1 for an applied force
+    to_force = m / np.broadcast_to(np.asarray(problem.scale, float), shape).ravel()
     size = m.size
     inv_m = 1.0 / m
 
     def rhs(time, y):
         u, v = y[:size], y[size:]
         f = float(problem.input(np.array([time]))[0])
-        return np.concatenate((v, f / scale - (c * v + c3 * v**3 + k * u + k3 * u**3) * inv_m))
+        return np.concatenate((v, (f * to_force - c * v - k * u - c3 * v**3 - k3 * u**3) * inv_m))
 
     cuts = np.asarray(problem.jumps(t[0], t[-1]) if problem.jumps is not None else [], float)
     edges = np.concatenate(([t[0]], cuts, [t[-1]]))
