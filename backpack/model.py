@@ -210,12 +210,10 @@ class Suspension(_Coefficients):
         sig, q, w2 = self.rates()
         with np.errstate(divide="ignore", invalid="ignore"):
             t_under = np.where(sig > 0, np.log(1.0 / tol) / sig, np.inf)
-        out = np.broadcast_to(t_under, self.shape).copy()
-        mono = np.broadcast_to(np.asarray(self.regime) != "underdamped", self.shape)
+        out = np.array(t_under, dtype=float)
+        mono = np.asarray(self.regime) != "underdamped"
         if np.any(mono):
-            r = np.broadcast_to(np.sqrt(np.maximum(q, 0.0)), self.shape)[mono]
-            s = np.broadcast_to(sig, self.shape)[mono]
-            out[mono] = _monotone_settling(s, r, w2[mono], tol)
+            out[mono] = _monotone_settling(sig[mono], np.sqrt(np.maximum(q[mono], 0.0)), w2[mono], tol)
         return check.scalar_or_array(out)
 
 

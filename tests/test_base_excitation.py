@@ -418,3 +418,14 @@ def test_undamped_resonance_has_the_secular_closed_form():
     np.testing.assert_allclose(exact.z, ref.z, atol=1e-7 * scale)
     late, early = np.abs(exact.z[t > 1.5]).max(), np.abs(exact.z[t < 0.5]).max()
     assert late > 3.0 * early
+
+
+def test_base_response_indexes_like_its_grid():
+    grid = CubicSuspension(5.0, 13.2, 870.0, k3=np.array([0.0, 1e5, 3e5]))
+    t = grid_t(1.0)
+    r = simulate_base(grid, t, GAIT, method="rk4")
+    one = r[2]
+    assert one.shape == () and one.suspension.k3 == 3e5 and one.trunk is GAIT
+    np.testing.assert_array_equal(one.u, r.u[2])
+    np.testing.assert_array_equal(one.interface_force, r.interface_force[2])
+    assert one.z is one.u and one.zdot is one.v

@@ -22,11 +22,11 @@ M = 3.5
 T = np.linspace(0.0, 20.0, 1001)  # the paper's step, h = 0.02
 # Both sides are the same RK4 recursion with the additions in another order;
 # each step adds a few ulps, so over 1000 steps of values of order 1-10 the
-# two stay within ~1e-13. 1e-12 is the issue's bound.
+# two stay within ~1e-13; 1e-12 leaves a factor of ten for other SIMD kernels.
 RK4_ATOL = 1e-12
 
 
-def regime_grid():
+def every_regime():
     """Designs in every regime: underdamped, critically damped (c = 2 sqrt(k m)) and overdamped."""
     k = np.array([1.0, 5.0, 25.0])
     c = np.array([0.02, 2.0, 4.0, 20.0])
@@ -53,7 +53,7 @@ def test_reference_rk4_is_fourth_order_against_the_closed_form():
 
 @pytest.mark.parametrize("force", [PAPER_FORCE, SquareWave()], ids=["series", "exact-wave"])
 def test_rk4_equals_stage_by_stage_rk4_in_every_regime(force):
-    s = regime_grid()
+    s = every_regime()
     r = simulate(s, T, force)
     u, v = reference_rk4(s.m, s.c, s.k, T, force)
     np.testing.assert_allclose(r.u, u, rtol=0, atol=RK4_ATOL)

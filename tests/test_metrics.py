@@ -297,3 +297,43 @@ def test_pareto_front_small_cases_by_hand():
     # two copies of a front design are both on the front
     np.testing.assert_array_equal(metrics.pareto_front([1, 1, 2], [3, 3, 1]), [True, True, True])
     assert metrics.pareto_front([5.0], [7.0]).tolist() == [True]
+
+
+def test_oscillation_period_of_a_free_oscillation_is_the_damped_period(paper_pack):
+    # zero crossings of e^{-sigma t} sin(omega_d t) are exactly pi / omega_d apart; linear
+    # interpolation between samples 0.005 s apart errs by well under 1e-4 s on the mean spacing
+    t = np.linspace(0.0, 60.0, 12001)
+    sigma, wd = paper_pack.sigma, paper_pack.omega_d
+    x = np.exp(-sigma * t) * np.sin(wd * t)
+    assert metrics.oscillation_period(t, x) == pytest.approx(paper_pack.damped_period, abs=1e-4)
+    assert metrics.oscillation_period(t, np.exp(-t)) == np.inf
+
+
+def test_transient_divided_by_its_envelope_is_a_unit_cosine(paper_pack):
+    t = np.linspace(0.0, 40.0, 4001)
+    r = simulate(paper_pack, t, SquareWave(), method="exact")
+    u_tr, _ = metrics.transient(r)
+    env = metrics.transient_envelope(r)
+    # the transient is R e^{-sigma t} cos(omega_d t - phi): divided by its envelope it is a unit
+    # cosine, whose sampled maximum (every 0.01 s) falls short of 1 by (omega_d 0.005)^2 / 2 < 2e-5
+    ratio = np.abs(u_tr) / env
+    assert 1.0 - 1e-4 < ratio.max() <= 1.0 + 1e-9
+
+
+@pytest.mark.parametrize("call", [
+    lambda: metrics.steady_state({"m": 3.5}, np.linspace(0, 1, 5)),
+    lambda: metrics.steady_state_peaks("pack"),
+    lambda: metrics.design_metrics(None),
+], ids=["steady_state", "steady_state_peaks", "design_metrics"])
+def test_a_wrong_design_is_a_type_error_naming_suspension(call):
+    with pytest.raises(TypeError, match="`suspension` must be a backpack.Suspension"):
+        call()
+
+
+def test_steady_state_and_its_peaks_default_to_the_exact_wave(paper_pack):
+    t = np.linspace(0.0, 2 * np.pi, 9)
+    u_default, _ = metrics.steady_state(paper_pack, t)
+    u_exact, _ = metrics.steady_state(paper_pack, t, SquareWave())
+    np.testing.assert_array_equal(u_default, u_exact)
+    assert metrics.steady_state_peaks(paper_pack).displacement == \
+        metrics.steady_state_peaks(paper_pack, SquareWave()).displacement

@@ -250,3 +250,32 @@ def test_settling_time_is_infinite_without_damping_and_vectorised_over_regimes()
     for i, c in enumerate([2.0, cc, 3.0 * cc]):
         assert ts[i + 1] == Suspension(m, c, k).settling_time()  # the same arithmetic, bit for bit
     assert Suspension(m, 0.0, k).settling_time() == np.inf
+
+
+def test_damped_period_is_two_pi_over_omega_d_and_inf_without_oscillation(regime_grid):
+    wd = np.asarray(regime_grid.omega_d)
+    period = np.asarray(regime_grid.damped_period)
+    oscillating = wd > 0
+    np.testing.assert_allclose(period[oscillating], 2 * np.pi / wd[oscillating], rtol=1e-15)
+    assert np.all(np.isinf(period[~oscillating])) and np.any(~oscillating)
+
+
+def test_rates_are_sigma_discriminant_and_omega0_squared(regime_grid):
+    sigma, q, w2 = regime_grid.rates()
+    np.testing.assert_allclose(sigma, regime_grid.sigma, rtol=0)
+    np.testing.assert_allclose(q, regime_grid.discriminant, rtol=0)
+    # omega0^2 (zeta^2 - 1), the textbook form of the discriminant: equal to rounding
+    w0, z = regime_grid.omega0, regime_grid.zeta
+    np.testing.assert_allclose(q, w0**2 * (z**2 - 1), rtol=1e-12, atol=1e-12 * np.max(w2))
+
+
+def test_cubic_suspension_indexes_like_suspension():
+    from backpack import CubicSuspension
+    grid = CubicSuspension(5.0, np.array([1.0, 2.0])[:, None], 870.0, k3=np.array([0.0, 1e5, 2e5]))
+    assert grid.shape == (2, 3)
+    one = grid[1, 2]
+    assert isinstance(one, CubicSuspension) and one.shape == ()
+    assert (one.m, one.c, one.k, one.k3, one.c3) == (5.0, 2.0, 870.0, 2e5, 0.0)
+    assert grid[0].shape == (3,)
+    with pytest.raises(ValueError, match=r"`m`, `c`, `k`, `k3` and `c3` must broadcast against each other"):
+        CubicSuspension(5.0, [1.0, 2.0], 870.0, k3=[0.0, 1.0, 2.0])

@@ -126,7 +126,7 @@ def step_coefficients(m, c, k, scale, h):
         Arrays of the broadcast shape: ``P00, P01, P10, P11, g0u, g0v, ghu,
         ghv, g1v`` (g1u is 0).
     """
-    m, c, k, scale = np.broadcast_arrays(*(np.asarray(x, float) for x in (m, c, k, scale)))
+    m, c, k, scale = (np.asarray(x, float) for x in (m, c, k, scale))
     # hA = [[0, h], [-h k/m, -h c/m]]
     a10, a11 = -h * k / m, -h * c / m
     a01 = h
