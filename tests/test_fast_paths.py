@@ -51,13 +51,19 @@ def test_reference_rk4_is_fourth_order_against_the_closed_form():
     assert 12.0 < errors[0] / errors[1] < 20.0
 
 
-@pytest.mark.parametrize("force", [PAPER_FORCE, SquareWave()], ids=["series", "exact-wave"])
+def _smooth_force(t):
+    # any callable: neither periodic nor a square wave
+    return np.sin(3.0 * t) + 0.5 * np.cos(0.7 * t) + 0.1 * t
+
+
+@pytest.mark.parametrize("force", [PAPER_FORCE, SquareWave(), _smooth_force], ids=["series", "exact-wave", "callable"])
 def test_rk4_equals_stage_by_stage_rk4_in_every_regime(force):
     s = every_regime()
     r = simulate(s, T, force)
     u, v = reference_rk4(s.m, s.c, s.k, T, force)
-    np.testing.assert_allclose(r.u, u, rtol=0, atol=RK4_ATOL)
-    np.testing.assert_allclose(r.v, v, rtol=0, atol=RK4_ATOL)
+    # relative to the size of the motion: the linear drift of the callable force makes u larger
+    np.testing.assert_allclose(r.u, u, rtol=0, atol=RK4_ATOL * max(1.0, np.abs(u).max()))
+    np.testing.assert_allclose(r.v, v, rtol=0, atol=RK4_ATOL * max(1.0, np.abs(v).max()))
 
 
 def test_rk4_equals_stage_by_stage_rk4_for_a_user_force_and_array_initial_conditions():

@@ -66,22 +66,6 @@ def _assert_rk4_error_is_its_richardson_estimate(suspension, t, force, exact, **
 # -- RK4 itself ------------------------------------------------------------------
 
 
-def test_rk4_fast_path_is_the_classical_stage_by_stage_recursion(regime_grid):
-    def force(t):
-        return np.sin(3.0 * t) + 0.5 * np.cos(0.7 * t) + 0.1 * t
-
-    t = np.linspace(0.0, 10.0, 501)
-    v0 = np.array([1.0, -1.0, 0.5])
-    r = simulate(regime_grid, t, force, u0=0.2, v0=v0, method="rk4")
-    full = regime_grid.broadcast()
-    u, v = reference_rk4(full.m, full.c, full.k, t, force, u0=0.2, v0=v0)
-    # the same recursion regrouped: the difference is rounding, a few eps per
-    # step over 500 steps on values of order 1
-    scale = np.abs(u).max()
-    np.testing.assert_allclose(r.u, u, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(r.v, v, rtol=0, atol=1e-12 * np.abs(v).max())
-
-
 def test_step_matrix_is_rk4s_polynomial_of_h_times_the_system_matrix():
     h = 0.05
     for m, c, k in [(3.5, 2.0, 5.0), (1.0, 0.0, 100.0), (2.0, 30.0, 4.0)]:
