@@ -28,6 +28,7 @@ from typing import Callable
 import numpy as np
 
 from .. import closed_form
+from ..model import Suspension
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,7 +75,8 @@ class Problem:
 
     @property
     def is_linear(self) -> bool:
-        return len(self.suspension.FIELDS) == 3
+        """True for a linear `Suspension` (no cubic terms to integrate)."""
+        return isinstance(self.suspension, Suspension)
 
     @property
     def rates(self) -> tuple:
