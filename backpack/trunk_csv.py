@@ -58,6 +58,83 @@ def _open_lines(path):
     return path, text.splitlines()
 
 
+def _split_header(path, lines, columns):
+    """The header (its cells and line number) and the data rows, comments and blank lines skipped."""
+    header, header_line, data = None, None, []
+    for line_no, row in enumerate(csv.reader(lines), start=1):
+        if not row or all(not cell.strip() for cell in row) or row[0].lstrip().startswith("#"):
+            continue
+        if header is None:
+            header, header_line = [cell.strip() for cell in row], line_no
+        else:
+            data.append((line_no, row))
+    if header is None:
+        time, displacement, acceleration = columns
+        raise ValueError(
+            f"trunk signal file '{path}' has no header row: expected the columns "
+            f"'{time}' and '{displacement}' (or '{acceleration}')"
+        )
+    return header, header_line, data
+
+
+def _signal_column(path, header, header_line, time, displacement, acceleration):
+    """The one signal column of the header, after checking the time column and repeats."""
+    repeated = sorted({name for name in header if header.count(name) > 1})
+    if repeated:
+        raise ValueError(f"'{path}', line {header_line}: column {repeated[0]!r} appears more than once in the header")
+    if time not in header:
+        raise ValueError(
+            f"'{path}', line {header_line}: no time column '{time}'{_suggest(time, header)}; "
+            f"the header has {header}"
+        )
+    present = [name for name in (displacement, acceleration) if name in header]
+    if not present:
+        others = [name for name in header if name != time]
+        hint = _suggest(displacement, others) or _suggest(acceleration, others)
+        raise ValueError(
+            f"'{path}', line {header_line}: no signal column, expected '{displacement}' (displacement) "
+            f"or '{acceleration}' (acceleration){hint}; the header has {header}"
+        )
+    if len(present) == 2:
+        raise ValueError(
+            f"'{path}', line {header_line}: both '{displacement}' and '{acceleration}' are present; "
+            f"keep one, so that it is clear which signal drives the pack"
+        )
+    return present[0]
+
+
+def _samples(path, header, header_line, data, time, signal):
+    """Times, values and the line each came from; every cell checked."""
+    i_time, i_signal = header.index(time), header.index(signal)
+    t, values, lines_of = [], [], []
+    for line_no, row in data:
+        if len(row) != len(header):
+            raise ValueError(
+                f"'{path}', line {line_no}: {len(row)} cells, but the header (line {header_line}) "
+                f"has {len(header)} columns"
+            )
+        t.append(_parse_cell(path, line_no, time, row[i_time]))
+        values.append(_parse_cell(path, line_no, signal, row[i_signal]))
+        lines_of.append(line_no)
+    if len(t) < MIN_SAMPLES:
+        raise ValueError(f"trunk signal file '{path}' has {len(t)} data rows; at least {MIN_SAMPLES} are needed")
+    return t, values, lines_of
+
+
+def _check_increasing(path, t, lines_of, time):
+    for j in range(len(t) - 1):
+        if t[j + 1] == t[j]:
+            raise ValueError(
+                f"'{path}', lines {lines_of[j]} and {lines_of[j + 1]}, column '{time}': "
+                f"the time {t[j]!r} is repeated; times must be strictly increasing"
+            )
+        if t[j + 1] < t[j]:
+            raise ValueError(
+                f"'{path}', line {lines_of[j + 1]}, column '{time}': the time {t[j + 1]!r} comes after "
+                f"{t[j]!r} (line {lines_of[j]}); times must be strictly increasing (sort the file)"
+            )
+
+
 def read_trunk_csv(path, *, time: str = TIME_COLUMN, displacement: str = DISPLACEMENT_COLUMN,
                    acceleration: str = ACCELERATION_COLUMN) -> SampledTrunk:
     """Read a sampled trunk signal from a CSV file.
@@ -103,69 +180,11 @@ def read_trunk_csv(path, *, time: str = TIME_COLUMN, displacement: str = DISPLAC
     'displacement'
     """
     path, lines = _open_lines(path)
-    rows = csv.reader(lines)
-    header, header_line = None, None
-    data = []
-    for line_no, row in enumerate(rows, start=1):
-        if not row or all(not cell.strip() for cell in row) or row[0].lstrip().startswith("#"):
-            continue
-        if header is None:
-            header, header_line = [cell.strip() for cell in row], line_no
-            continue
-        data.append((line_no, row))
-    if header is None:
-        raise ValueError(
-            f"trunk signal file '{path}' has no header row: expected the columns "
-            f"'{time}' and '{displacement}' (or '{acceleration}')"
-        )
-    repeated = sorted({name for name in header if header.count(name) > 1})
-    if repeated:
-        raise ValueError(f"'{path}', line {header_line}: column {repeated[0]!r} appears more than once in the header")
-    if time not in header:
-        raise ValueError(
-            f"'{path}', line {header_line}: no time column '{time}'{_suggest(time, header)}; "
-            f"the header has {header}"
-        )
-    present = [name for name in (displacement, acceleration) if name in header]
-    if not present:
-        others = [name for name in header if name != time]
-        hint = _suggest(displacement, others) or _suggest(acceleration, others)
-        raise ValueError(
-            f"'{path}', line {header_line}: no signal column, expected '{displacement}' (displacement) "
-            f"or '{acceleration}' (acceleration){hint}; the header has {header}"
-        )
-    if len(present) == 2:
-        raise ValueError(
-            f"'{path}', line {header_line}: both '{displacement}' and '{acceleration}' are present; "
-            f"keep one, so that it is clear which signal drives the pack"
-        )
-    signal = present[0]
+    header, header_line, data = _split_header(path, lines, (time, displacement, acceleration))
+    signal = _signal_column(path, header, header_line, time, displacement, acceleration)
     kind = "displacement" if signal == displacement else "acceleration"
-    i_time, i_signal = header.index(time), header.index(signal)
-
-    t, values, lines_of = [], [], []
-    for line_no, row in data:
-        if len(row) != len(header):
-            raise ValueError(
-                f"'{path}', line {line_no}: {len(row)} cells, but the header (line {header_line}) "
-                f"has {len(header)} columns"
-            )
-        t.append(_parse_cell(path, line_no, time, row[i_time]))
-        values.append(_parse_cell(path, line_no, signal, row[i_signal]))
-        lines_of.append(line_no)
-    if len(t) < MIN_SAMPLES:
-        raise ValueError(f"trunk signal file '{path}' has {len(t)} data rows; at least {MIN_SAMPLES} are needed")
-    for j in range(len(t) - 1):
-        if t[j + 1] == t[j]:
-            raise ValueError(
-                f"'{path}', lines {lines_of[j]} and {lines_of[j + 1]}, column '{time}': "
-                f"the time {t[j]!r} is repeated; times must be strictly increasing"
-            )
-        if t[j + 1] < t[j]:
-            raise ValueError(
-                f"'{path}', line {lines_of[j + 1]}, column '{time}': the time {t[j + 1]!r} comes after "
-                f"{t[j]!r} (line {lines_of[j]}); times must be strictly increasing (sort the file)"
-            )
+    t, values, lines_of = _samples(path, header, header_line, data, time, signal)
+    _check_increasing(path, t, lines_of, time)
     return SampledTrunk(np.array(t), np.array(values), kind=kind, source=str(path))
 
 
