@@ -3,7 +3,9 @@
 A compendium package for "Analysis of backpack response to trunk motion during
 load carriage activity": the model m u'' + c u' + k u = F(t), its forcing, four
 solvers and the metrics that judge a design (the paper's system), and the pack
-on a moving trunk in SI units with an optional cubic suspension.
+on a moving trunk in SI units with an optional cubic suspension. Both problems
+go through one solver contract (`backpack.solvers.problem`); the README's module
+map lists which file answers which question.
 """
 from .forcing import DEFAULT_HARMONICS, PAPER_FORCE, SquareWave
 from .frequency import (interface_force_gain, peak_transmissibility_frequency, relative_displacement_gain,

@@ -1,7 +1,9 @@
-"""Measures of a design: steady state, transient, settling and peaks.
+"""Measures of a design and of a signal: steady state, transient, settling and peaks.
 
-Everything here is vectorised over `Suspension` grids and computes from
-closed forms where one exists:
+Everything here is vectorised over `Suspension` grids, checks its arguments
+and computes from the closed forms of `backpack.closed_form` where one exists
+(no solver is involved). Steady states and their peaks are of the exact
+square wave unless a `SquareWave` series is given:
 
 * `steady_state` -- the periodic response that remains once the transient
   has decayed: the sum of each harmonic's steady state for the truncated
