@@ -48,7 +48,8 @@ from scipy import signal
 
 from . import _validation as check
 # the package's public names only (its modules are being reorganised); this module is imported last
-from . import G, SampledTrunk
+from .trunk import SampledTrunk
+from .units import G
 
 #: the columns after the timestamp, in the GENEActiv export's order
 AXES = ("x", "y", "z")

@@ -20,7 +20,9 @@ from scipy import signal
 
 from . import _validation as check
 # the package's public names only (its modules are being reorganised); this module is imported last
-from . import SampledTrunk, Suspension, simulate_base
+from .model import Suspension
+from .simulate import simulate_base
+from .trunk import SampledTrunk
 
 
 def fine_grid(trunk: SampledTrunk, fs: float, substeps: int = 16) -> np.ndarray:
