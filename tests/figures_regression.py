@@ -47,7 +47,7 @@ class Tolerance:
     def bound(self, committed: np.ndarray) -> np.ndarray:
         last_digit = 10.0 ** -(CSV_DIGITS - 1)
         scale = np.abs(committed) if log_scale(committed) else column_scale(committed)
-        return self.units * last_digit * scale
+        return np.broadcast_to(self.units * last_digit * scale, committed.shape)
 
 
 #: two values equal up to round-off may round to neighbouring last digits (1 unit);

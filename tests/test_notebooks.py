@@ -43,8 +43,8 @@ def test_figure2_with_the_captions_stiffness(tmp_path):
     expected = simulate(Suspension(3.5, np.array([2.0, 1.0, 0.2, 0.02]), 2.0), t, SquareWave(harmonics=50)).u
     assert header[0] == "Time t (s)" and len(header) == 5
     np.testing.assert_allclose(data[:, 0], t, rtol=0, atol=1e-9)
-    # the CSV keeps 10 significant digits: agreement to a few units in the 10th digit
-    np.testing.assert_allclose(data[:, 1:].T, expected, rtol=1e-9, atol=1e-12)
+    # the CSV keeps 7 significant digits of each column's scale (backpack.resolution)
+    np.testing.assert_allclose(data[:, 1:].T, expected, rtol=0, atol=1e-6 * np.abs(expected).max())
 
 
 def test_method_parameter_reaches_the_solver(tmp_path):
@@ -52,7 +52,7 @@ def test_method_parameter_reaches_the_solver(tmp_path):
     _, data = read_csv(tmp_path / "figures" / "figure2b_displacement.csv")
     t = time_grid(6.0, 0.02)
     exact = simulate(Suspension(3.5, 2.0, 5.0), t, SquareWave(), method="exact").u
-    np.testing.assert_allclose(data[:, 1], exact, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(data[:, 1], exact, rtol=0, atol=1e-6 * np.abs(exact).max())
 
 
 @pytest.mark.parametrize("parameters, message", [
