@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from backpack import SquareWave, Suspension, simulate, time_grid
-from backpack.explorer import (DEFAULTS, HARMONICS_RANGE, LOG_SLIDER_RANGES, MAP_C, MAP_K, PARTS, SERIES,
-                               SLIDER_RANGES, STEPS, Explorer, design_map, format_readout, sticky_limits,
+from backpack import SquareWave, Suspension, paper, simulate, time_grid
+from backpack.explorer import (DEFAULTS, HARMONICS_RANGE, LOG_SLIDER_RANGES, MAP_C, MAP_K, MAP_RESONANCES, PARTS,
+                               SERIES, SLIDER_RANGES, STEPS, Explorer, design_map, format_readout, sticky_limits,
                                view_data)
 from backpack.metrics import settling_time, steady_state, steady_state_peaks
 
@@ -69,13 +69,13 @@ def test_transient_is_the_closed_form_free_response():
 def test_table_holds_the_drawn_series():
     view = view_data()
     table = view.table()
-    assert list(table)[:2] == ["Time t (s)", "displacement u, total (mm)"] and len(table) == 1 + 3 * 3
-    assert np.array_equal(table["velocity u', transient (mm/s)"], view.series["v"]["transient"])
+    assert list(table)[:2] == ["Time t (s)", "displacement u, total (m)"] and len(table) == 1 + 3 * 3
+    assert np.array_equal(table["velocity u', transient (m/s)"], view.series["v"]["transient"])
     assert np.array_equal(table["interface force k u + c u', steady (N)"], view.series["f"]["steady"])
     # an undamped pack has no steady state: NaN columns of full length, so the CSV stays rectangular
     undamped = view_data(c=0.0).table()
-    assert np.all(np.isnan(undamped["displacement u, steady (mm)"]))
-    assert undamped["displacement u, steady (mm)"].shape == view.t.shape
+    assert np.all(np.isnan(undamped["displacement u, steady (m)"]))
+    assert undamped["displacement u, steady (m)"].shape == view.t.shape
 
 
 def test_readout_is_suspensions_properties():
@@ -283,3 +283,18 @@ def test_slider_ranges_offer_only_valid_runs():
     for name, (lo, hi, _) in {**SLIDER_RANGES, **LOG_SLIDER_RANGES}.items():
         assert lo <= DEFAULTS[name] <= hi
     assert HARMONICS_RANGE[0] <= DEFAULTS["harmonics"] <= HARMONICS_RANGE[1] and DEFAULTS["h"] in STEPS
+
+
+def test_the_papers_star_is_drawn_over_the_current_design(explorer):
+    # at the start the two coincide: the star comes after the ring, and the ring is hollow
+    order = list(explorer._animated())
+    assert order.index(explorer.map_paper) > order.index(explorer.map_marker)
+    assert explorer.map_marker.get_markerfacecolor() == "none"
+    k_star, c_star = explorer.map_paper.get_data()  # the map's axes are (k, c)
+    assert (c_star[0], k_star[0]) == paper.RECOMMENDED
+
+
+def test_resonance_lines_follow_the_mass():
+    ex = Explorer()
+    ex.update(m=2.0)
+    assert [line.get_xdata()[0] for line in ex.map_resonances] == [n * n * 2.0 for n in MAP_RESONANCES]

@@ -65,3 +65,13 @@ def test_the_check_can_fail(tmp_path):
     path.write_text(json.dumps({"cells": [cell], "metadata": {}, "nbformat": 4, "nbformat_minor": 5}))
     with pytest.raises(AssertionError, match=r"'m': \(3\.6, 3\.5\)"):
         test_paper_parameters_equal_backpack_paper(path)
+
+
+def test_the_explorers_design_map_is_the_stability_notebooks():
+    # notebook 6 marks designs on notebook 4's map: the same grid, by default
+    from backpack.explorer import MAP_C, MAP_K
+
+    stability = parameters(next(nb for nb in NOTEBOOKS if nb.stem == "04_stability"))
+    assert (stability["c_min"], stability["c_max"], stability["k_min"], stability["k_max"]) == \
+        (MAP_C[0], MAP_C[-1], MAP_K[0], MAP_K[-1])
+    assert stability["grid_size"] == MAP_C.size == MAP_K.size

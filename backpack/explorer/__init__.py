@@ -30,8 +30,8 @@ Examples
 2.3905
 """
 from .figure import FIGSIZE, Explorer, sticky_limits
-from .view import (DEFAULTS, HARMONICS_RANGE, LOG_SLIDER_RANGES, MAP_C, MAP_K, PARTS, SERIES, SLIDER_RANGES,
-                   STEPS, View, design_map, format_readout, view_data)
+from .view import (DEFAULTS, HARMONICS_RANGE, LOG_SLIDER_RANGES, MAP_C, MAP_K, MAP_RESONANCES, PARTS, SERIES,
+                   SLIDER_RANGES, STEPS, View, design_map, format_readout, view_data)
 
-__all__ = ["DEFAULTS", "Explorer", "FIGSIZE", "HARMONICS_RANGE", "LOG_SLIDER_RANGES", "MAP_C", "MAP_K", "PARTS",
-           "SERIES", "SLIDER_RANGES", "STEPS", "View", "design_map", "format_readout", "sticky_limits", "view_data"]
+__all__ = ["DEFAULTS", "Explorer", "FIGSIZE", "HARMONICS_RANGE", "LOG_SLIDER_RANGES", "MAP_C", "MAP_K",
+           "MAP_RESONANCES", "PARTS", "SERIES", "SLIDER_RANGES", "STEPS", "View", "design_map", "format_readout", "sticky_limits", "view_data"]

@@ -10,7 +10,8 @@ from matplotlib.figure import Figure
 
 from .. import paper
 from ..plotting import PALETTE, style
-from .view import DEFAULTS, MAP_C, MAP_K, PARTS, SERIES, View, check_keys, design_map, format_readout, view_data
+from .view import (DEFAULTS, MAP_C, MAP_K, MAP_RESONANCES, PARTS, SERIES, View, check_keys, design_map,
+                   format_readout, view_data)
 
 
 #: the explorer figure's size in inches: a screen, not a journal column
@@ -142,16 +143,22 @@ class Explorer:
         cbar = fig.colorbar(self.map_image, ax=ax, pad=0.03, fraction=0.06)
         cbar.set_label("settling time of the free response (s)")
         self.map_critical, = ax.plot([], [], color="white", lw=1.2, ls="--", label="critical damping")
-        c_paper, k_paper = paper.RECOMMENDED
-        ax.plot(k_paper, c_paper, marker="*", ms=9, color=PALETTE[4], mec="black", mew=0.5, ls="none",
-                label=f"paper (c = {c_paper:g}, k = {k_paper:g})")
-        self.map_marker, = ax.plot([], [], marker="o", ms=8, mfc="white", mec="black", mew=1.2, ls="none",
+        # k = n^2 m, where the forcing's odd harmonic n meets the natural frequency; moved with m
+        self.map_resonances = [ax.axvline(np.nan, color="white", lw=0.7, ls=":",
+                                          label="resonance $k = n^2 m$" if i == 0 else None)
+                               for i, _ in enumerate(MAP_RESONANCES)]
+        # the current design is a ring and the paper's star is drawn after it (both animated),
+        # so that the star stays visible when the two coincide, as they do at the start
+        self.map_marker, = ax.plot([], [], marker="o", ms=9, mfc="none", mec="white", mew=1.4, ls="none",
                                    label="current design")
+        c_paper, k_paper = paper.RECOMMENDED
+        self.map_paper, = ax.plot(k_paper, c_paper, marker="*", ms=8, color=PALETTE[4], mec="black", mew=0.5,
+                                  ls="none", label=f"paper (c = {c_paper:g} N s/m, k = {k_paper:g} N/m)")
         ax.set_yscale("log")
         ax.set_xlim(MAP_K[0], MAP_K[-1])
         ax.set_ylim(MAP_C[0], MAP_C[-1])
-        ax.set_xlabel("stiffness $k$ (N/mm)")
-        ax.set_ylabel("damping $c$ (N s/mm)")
+        ax.set_xlabel("stiffness $k$ (N/m)")
+        ax.set_ylabel("damping $c$ (N s/m)")
         # a grey box: the white critical-damping curve and marker face stay visible in the key
         ax.legend(loc="lower right", fontsize=7, frameon=True, facecolor="0.45", edgecolor="none",
                   framealpha=0.9, labelcolor="white")
@@ -244,6 +251,7 @@ class Explorer:
         for q in SERIES:
             yield from self.lines[q].values()
         yield self.map_marker
+        yield self.map_paper
 
     def _draw_animated(self):
         for artist in self._animated():
@@ -264,6 +272,8 @@ class Explorer:
         self.map_image.set_array(ts)
         self.map_image.set_clim(ts.min(), ts.max())  # finite: the map's c starts above 0
         self.map_critical.set_data(MAP_K, 2.0 * np.sqrt(MAP_K * m))
+        for n, line in zip(MAP_RESONANCES, self.map_resonances):
+            line.set_xdata([n * n * m] * 2)
         self._map_m = self.params["m"]
 
 

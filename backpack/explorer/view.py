@@ -41,22 +41,25 @@ DEFAULTS = {
     "h": paper.STEP,
 }
 
-#: the plotted quantities -> axis label, in the paper's numbers (the figure notebooks' units)
+#: the plotted quantities -> axis label, in SI (the paper's plain numbers read as kg, N s/m, N/m)
 SERIES = {
-    "u": "displacement $u$ (mm)",
-    "v": "velocity $\\dot u$ (mm/s)",
+    "u": "displacement $u$ (m)",
+    "v": "velocity $\\dot u$ (m/s)",
     "f": "interface force\n$k u + c \\dot u$ (N)",
 }
 #: the same quantities as CSV columns: name and unit
-_COLUMNS = {"u": ("displacement u", "mm"), "v": ("velocity u'", "mm/s"), "f": ("interface force k u + c u'", "N")}
+_COLUMNS = {"u": ("displacement u", "m"), "v": ("velocity u'", "m/s"), "f": ("interface force k u + c u'", "N")}
 #: the three parts of each quantity, in drawing order
 PARTS = ("total", "steady", "transient")
 
-#: c and k of the design map, the stability notebook's grid: c log-spaced from
-#: the paper's smallest damping, 0.02, to 20, beyond critical damping of the
-#: stiffest design (2 sqrt(25 * 3.5) = 18.7); k from 1 to 25
-MAP_C = np.geomspace(0.02, 20.0, 200)
-MAP_K = np.linspace(1.0, 25.0, 200)
+#: c and k of the design map, the stability notebook's default grid (a test checks
+#: that they agree): c log-spaced from the paper's smallest damping, 0.02 N s/m, to
+#: 50 N s/m, beyond critical damping of the stiffest design; k from 1 to 45 N/m,
+#: past the resonance of the forcing's third harmonic at k = 9 m
+MAP_C = np.geomspace(0.02, 50.0, 200)
+MAP_K = np.linspace(1.0, 45.0, 200)
+#: odd harmonics n whose resonance k = n^2 m the map marks
+MAP_RESONANCES = (1, 3, 5)
 
 #: ranges for the widget layer's sliders, name -> (min, max, step); every
 #: t_end is a whole number of each of `STEPS`, and k spans the design map
