@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .resolution import column_text
 from .trunk import MIN_SAMPLES, SampledTrunk
 
 #: column names of the CSV format
@@ -201,8 +202,11 @@ def write_trunk_csv(path, t, values, kind: str = "displacement", comment: str | 
         Written first, each of its lines prefixed with ``# `` (say where the
         signal comes from, e.g. that it is synthetic).
 
-    Numbers are written with 17 significant digits, so reading the file
-    back returns the same floats.
+    Each column is written at the resolution of
+    `backpack.resolution.column_text` (7 significant digits of its largest
+    magnitude), far above round-off, so that a file computed on one CPU is
+    the same on another; reading it back returns the signal to that
+    resolution.
     """
     trunk = SampledTrunk(t, values, kind=kind)  # validates t and values
     column = DISPLACEMENT_COLUMN if kind == "displacement" else ACCELERATION_COLUMN
@@ -211,5 +215,4 @@ def write_trunk_csv(path, t, values, kind: str = "displacement", comment: str | 
             fh.write(f"# {line}\n")
         writer = csv.writer(fh, lineterminator="\n")
         writer.writerow([TIME_COLUMN, column])
-        for ti, vi in zip(trunk.t, trunk.values):
-            writer.writerow([f"{ti:.17g}", f"{vi:.17g}"])
+        writer.writerows(zip(column_text(trunk.t), column_text(trunk.values)))

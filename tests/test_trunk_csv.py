@@ -18,7 +18,7 @@ def _write(tmp_path, content, name="trunk.csv"):
     return path
 
 
-def test_round_trip_is_exact(tmp_path):
+def test_round_trip_keeps_the_written_resolution(tmp_path):
     ts = np.linspace(0.0, 2.0, 201)
     ys = 0.025 * np.sin(2 * np.pi * 1.9 * ts) + 1e-3 / 3
     path = tmp_path / "trunk.csv"
@@ -26,9 +26,10 @@ def test_round_trip_is_exact(tmp_path):
     text = path.read_text().splitlines()
     assert text[:3] == ["# synthetic: not a measurement", "# second line", f"{TIME_COLUMN},{DISPLACEMENT_COLUMN}"]
     trunk = read_trunk_csv(path)
-    # 17 significant digits identify a double uniquely, so the floats come back bit for bit
-    np.testing.assert_array_equal(trunk.t, ts)
-    np.testing.assert_array_equal(trunk.values, ys)
+    # 7 significant digits of each column's largest magnitude: back to half a unit in the last digit
+    np.testing.assert_allclose(trunk.t, ts, rtol=0, atol=0.5e-6 * 2.0)
+    np.testing.assert_allclose(trunk.values, ys, rtol=0, atol=0.5e-6 * np.abs(ys).max() * (1 + 1e-9))
+    assert not np.array_equal(trunk.values, ys)  # rounded indeed: no round-off digits were written
     assert trunk.kind == "displacement" and trunk.source == str(path)
 
 
