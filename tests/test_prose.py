@@ -21,15 +21,97 @@ import pytest
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 #: notebook -> parameter -> (value for the run, patterns in which its default must not appear);
-#: ``{v}`` in a pattern stands for a number equal to the default (2, 2.0, 2.00 ...)
+#: ``{v}`` in a pattern stands for a number equal to the default (2, 2.0, 2.00 ...). Each
+#: pattern names the quantity (a symbol or a unit), so that "Figure 2" is no hit for c = 2
+SYMBOL = r"(?<![\w'])"  # a symbol standing alone: "c = 2", not "zeta_c = 2"
+MASS = [SYMBOL + r"m\s*=\s*{v}", r"{v}\s*kg"]
+SECONDS = [r"{v}\s*s\b"]
+HZ = [r"{v}\s*Hz"]
+ZETA = [r"(?:ζ|zeta)\s*=\s*{v}"]
+
+FIGURE_NOTEBOOK = {
+    "m": (4.2, MASS),
+    "c_fixed": (2.5, [SYMBOL + r"c\s*=\s*{v}", r"{v}\s*N\s*s/m"]),
+    "k_values": ([6.0, 11.0, 16.0, 21.0], [SYMBOL + r"k\s*=\s*{v}"]),
+    "k_fixed": (6.0, [SYMBOL + r"k\s*=\s*{v}", r"{v}\s*N/m"]),
+    "c_values": ([2.5, 1.5, 0.3, 0.03], [SYMBOL + r"c\s*=\s*{v}"]),
+    "t_end": (30.0, SECONDS + [r"0\s*[–-]\s*{v}"]),
+    "h": (0.01, [SYMBOL + r"h\s*=\s*{v}"]),
+    "v0": (0.7, [r"u'\(0\)\s*=\s*{v}"]),
+}
+
 CASES = {
-    "06_explorer": {
-        "m": (4.2, [r"(?<![\w'])m\s*=\s*{v}", r"{v}\s*kg"]),
-        "c": (1.3, [r"(?<![\w'])c\s*=\s*{v}", r"{v}\s*N\s*s/m"]),
-        "k": (7.5, [r"(?<![\w'])k\s*=\s*{v}", r"{v}\s*N/m"]),
-        "v0": (0.7, [r"u'\(0\)\s*=\s*{v}", r"v0\s*=\s*{v}"]),
-        "t_end": (30.0, [r"{v}\s*s\b"]),
+    "02_figure2_displacement": FIGURE_NOTEBOOK,
+    "03_figure3_velocity": FIGURE_NOTEBOOK,
+    "01_model_verification": {
+        "m": (4.2, MASS),
+        "c": (2.5, [SYMBOL + r"c\s*=\s*{v}", r"{v}\s*N\s*s/m"]),
+        "k": (6.5, [SYMBOL + r"k\s*=\s*{v}", r"{v}\s*N/m"]),
+        "v0": (0.7, [r"u'\(0\)\s*=\s*{v}"]),
+        "h": (0.01, [SYMBOL + r"h\s*=\s*{v}", r"{v}\s*s\b"]),
+        "t_end": (30.0, SECONDS),
+        "harmonics": (31, [r"{v}\s*(?:odd\s*)?(?:harmonics|terms)", SYMBOL + r"N\s*=\s*{v}"]),
+        "walking_step_frequency": (1.8, HZ),
+        "k_sweep": ([6.0, 11.0, 16.0, 21.0], [SYMBOL + r"k\s*=\s*{v}"]),
+        "c_sweep": ([2.5, 1.5, 0.3, 0.03], [SYMBOL + r"c\s*=\s*{v}"]),
     },
+    "04_stability": {
+        "m": (4.2, MASS),
+        "t_end": (30.0, SECONDS + [r"0\s*[–-]\s*{v}"]),
+        "t_end_values": ([25.0, 30.0, 60.0], SECONDS),
+        "v0": (0.7, [r"u'\(0\)\s*=\s*{v}"]),
+        "v0_values": ([0.0, 0.7, 2.5], [r"u'\(0\)\s*=\s*{v}"]),
+        "t_after": (1.5, [r"t\s*≥\s*{v}", r"from t = {v}"]),
+        "c_max": (40.0, [r"[–-]\s*{v}\s*N\s*s/m"]),
+        "k_max": (42.0, [r"[–-]\s*{v}\s*N/m"]),
+        "grid_size": (60, [r"{v}\s*[×x]\s*{v}"]),
+        "t_long": (150.0, SECONDS),
+        "max_settling": (12.0, [r"within {v}\s*s\b"]),
+        "max_displacement": (0.3, [r"{v}\s*m\b"]),
+    },
+    "05_walking_trunk": {
+        "m": (4.2, MASS),
+        "amplitude": (0.03, [r"{v}\s*m\b"]),
+        "reference_step_frequency": (1.9, HZ),
+        "reference_speed": (1.25, [r"{v}\s*m/s"]),
+        "cadence_exponent": (0.6, [r"(?:β|beta|exponent)\s*=?\s*{v}", r"\^\s*{v}"]),
+        "suspended_m": (5.5, [r"{v}\s*kg"]),
+        "suspended_k": ([700.0, 880.0, 1060.0], [r"{v}\s*N/m", r"{v},"]),
+        "suspended_zeta": (0.12, ZETA),
+        "t_end": (14.0, SECONDS),
+        "sample_rate": (120.0, HZ),
+    },
+    "06_explorer": {
+        "m": (4.2, MASS),
+        "c": (1.3, [SYMBOL + r"c\s*=\s*{v}", r"{v}\s*N\s*s/m"]),
+        "k": (7.5, [SYMBOL + r"k\s*=\s*{v}", r"{v}\s*N/m"]),
+        "v0": (0.7, [r"u'\(0\)\s*=\s*{v}", r"v0\s*=\s*{v}"]),
+        "t_end": (30.0, SECONDS),
+    },
+    "07_measured_trunk": {
+        "highpass": (0.3, HZ),
+        "lowpass": (12.0, HZ),
+        "bout_window": (5.0, SECONDS),
+        "min_bout": (12.0, SECONDS),
+        "welch_segment": (6.0, SECONDS),
+        "m": (4.2, MASS),
+        "suspended_m": (5.5, [r"{v}\s*kg"]),
+        "suspended_k": ([700.0, 880.0, 1060.0], [r"{v}\s*N/m"]),
+        "suspended_zeta": (0.12, ZETA),
+        "settle": (4.0, SECONDS),
+    },
+}
+
+
+#: the paper's own statements, which no parameter changes: notebook -> phrases left out of the check
+PAPER_STATEMENTS = {
+    # the errata table's column "The paper" states what the paper writes
+    "01_model_verification": [
+        "Fig. 2(b) fixes $k = 2$, Fig. 3(b) and the discussion $k = 5$",
+        "$k = 5$ for both panels (b)",
+        "u'(0) = 1, with no unit and no reason",
+        "c = 2, k = 5 is the best design",
+    ],
 }
 
 
@@ -65,7 +147,10 @@ def surviving_defaults(text: str, defaults: dict, cases: dict) -> list[str]:
     hits = []
     for name, (_, patterns) in cases.items():
         values = defaults[name] if isinstance(defaults[name], list) else [defaults[name]]
+        new = cases[name][0] if isinstance(cases[name][0], list) else [cases[name][0]]
         for value in values:
+            if value is None or value in new:  # a value the run keeps is no leftover
+                continue
             for pattern in patterns:
                 regex = pattern.replace("{v}", number_pattern(float(value)))
                 for match in re.finditer(regex, text):
@@ -100,5 +185,9 @@ def test_no_default_value_survives_in_the_text(name, tmp_path):
     pm.execute_notebook(str(source), str(out), cwd=str(NOTEBOOKS), kernel_name="python3", progress_bar=False,
                         parameters=dict(output_dir=str(tmp_path / "figures"),
                                         **{p: v for p, (v, _) in cases.items()}))
-    hits = surviving_defaults(reader_text(json.loads(out.read_text())), defaults, cases)
+    text = reader_text(json.loads(out.read_text()))
+    for phrase in PAPER_STATEMENTS.get(name, []):
+        assert phrase in text, f"{phrase!r} is no longer in the text: update PAPER_STATEMENTS"
+        text = text.replace(phrase, " ")
+    hits = surviving_defaults(text, defaults, cases)
     assert not hits, "\n".join(hits)
