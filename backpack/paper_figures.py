@@ -133,6 +133,10 @@ class PanelFinding:
         The varied coefficient and its values, in the order the checks read them.
     checks : tuple of backpack.audit.Check
         One per part of the statement and window; the verdict is computed from them.
+    measured : dict of str -> ndarray, shape (designs,)
+        The unrounded values behind the checks, in the same order: ``"record"``
+        and ``"steady"`` peaks, ``"period"``, and for panel (b) ``"settling"``
+        (measured) and ``"envelope"`` (closed form) settling times.
     """
 
     letter: str
@@ -140,6 +144,7 @@ class PanelFinding:
     says: str
     varied: str
     checks: tuple
+    measured: dict
 
     @property
     def verdict(self) -> str:
@@ -246,7 +251,10 @@ def panel_finding(run: Response, quantity: str, letter: str, t_after: float = 1.
         checks += [Check("the decay", RECORD, f"{percent(tol)} settling of u − u_ss at {shown} s", first(settle)),
                    Check("the decay", STEADY, f"{percent(tol)} settling of its envelope at {fmt(envelope)} s",
                          first(envelope))]
-    return PanelFinding(letter, quantity, PAPER_SAYS[(letter, quantity)], label, tuple(checks))
+    measured = {"record": record, "steady": np.asarray(steady, float), "period": period}
+    if varied == "c":
+        measured.update(settling=settle, envelope=envelope)
+    return PanelFinding(letter, quantity, PAPER_SAYS[(letter, quantity)], label, tuple(checks), measured)
 
 
 def audit_trend(quantity: str, varied: str):
