@@ -191,7 +191,7 @@ def panel_finding(run: Response, quantity: str, letter: str, t_after: float = 1.
     quantity : {"u", "v"}
     letter : {"a", "b"}
     t_after : float
-        Start of the record window for peaks, s; at most t_end minus one forcing period.
+        Start of the record window for peaks, s; before the record's end.
     tol : float
         Settling band, a fraction of the transient's size.
 
@@ -213,9 +213,8 @@ def panel_finding(run: Response, quantity: str, letter: str, t_after: float = 1.
     t = run.t
     t_after = float(check.nonnegative("t_after", t_after))
     tol = check.fraction("tol", tol)
-    if t_after > t[-1] - run.force.period:
-        raise ValueError(f"`t_after` must leave at least one forcing period ({run.force.period:.3g} s) of the "
-                         f"record, which ends at {t[-1]:g} s; got {t_after!r}")
+    if not t_after < t[-1]:
+        raise ValueError(f"`t_after` must lie before the end of the record, {t[-1]:g} s; got {t_after!r}")
     s = run.suspension
     varied = "k" if np.ndim(s.k) else "c"
     if np.size(getattr(s, varied)) < 2:
@@ -292,3 +291,30 @@ def method_sentence(method: str, harmonics: int, h: float, t_end: float, u0: flo
     step = "in steps of" if method == "rk4" else "sampled every"
     return (f"{METHODS[method].format(harmonics=harmonics)}, {step} h = {h:g} s, from u(0) = {u0:g} m "
             f"and u'(0) = {v0:g} m/s, over 0–{t_end:g} s: {reach}.")
+
+
+def untested(run: Response) -> str:
+    """Why the paper's statement about a panel cannot be tested on `run`, or ``""`` if it can.
+
+    A trend needs two designs, and the steady state a damped pack.
+
+    >>> runs = figure_runs(3.5, 2.0, [5.0, 10.0], 5.0, [2.0], t_end=10.0)
+    >>> untested(runs.a), untested(runs.b)
+    ('', 'it states a trend, and this panel has one design (c = 2 N s/m)')
+    """
+    s = run.suspension
+    varied = "k" if np.ndim(s.k) else "c"
+    values = np.atleast_1d(getattr(s, varied))
+    if values.size < 2:
+        return f"it states a trend, and this panel has one design ({varied} = {fmt(values)} {UNITS[varied]})"
+    if np.any(np.asarray(s.c) == 0):
+        return "an undamped pack (c = 0) never reaches the steady state the statement is tested in"
+    return ""
+
+
+def panel_markdown(run: Response, quantity: str, letter: str, t_after: float = 1.0) -> str:
+    """The line under a panel: `panel_finding`'s, or why the statement is not tested on this run."""
+    reason = untested(run)
+    if reason:
+        return f"**Panel ({letter}).** The paper's statement about this panel is not tested here: {reason}."
+    return panel_finding(run, quantity, letter, t_after).markdown()

@@ -8,7 +8,8 @@ from scipy.integrate import solve_ivp
 from backpack import audit, paper
 from backpack.forcing import SquareWave
 from backpack.model import Suspension
-from backpack.paper_figures import PAPER_SAYS, figure_runs, method_sentence, panel, panel_finding
+from backpack.paper_figures import (PAPER_SAYS, figure_runs, method_sentence, panel, panel_finding,
+                                    panel_markdown)
 
 
 @pytest.fixture(scope="module")
@@ -120,7 +121,7 @@ def test_designs_are_read_in_the_papers_order():
     (("w", "a"), "`quantity` must be one of"),
     (("u", "c"), "`letter` must be 'a' or 'b'"),
     (("u", "b"), "panel (b) varies c, but `run` varies k"),
-    (("u", "a", 19.0), "`t_after` must leave at least one forcing period"),
+    (("u", "a", 20.0), "`t_after` must lie before the end of the record"),
     (("u", "a", -1.0), "`t_after`"),
 ])
 def test_bad_arguments_are_named(args, message):
@@ -141,3 +142,12 @@ def test_method_sentence_states_the_parameters():
     assert "u'(0) = 0.7 m/s" in text and "0–25 s" in text and "shorter than" in text
     with pytest.raises(ValueError, match="`method` must be one of"):
         method_sentence("euler", 50, 0.02, 40.0, 0.0, 1.0)
+
+
+def test_a_panel_that_cannot_be_tested_says_why():
+    # the figure notebooks also draw a single design or an undamped one; the line then says why it tests nothing
+    r = figure_runs(3.5, 2.0, [5.0], 5.0, [2.0, 0.0], t_end=6.0)
+    assert "one design (k = 5 N/m)" in panel_markdown(r.a, "u", "a")
+    assert "undamped pack" in panel_markdown(r.b, "v", "b")
+    r = figure_runs(3.5, 2.0, [5.0, 10.0], 5.0, [2.0, 1.0], t_end=6.0)
+    assert panel_markdown(r.a, "u", "a") == panel_finding(r.a, "u", "a").markdown()
