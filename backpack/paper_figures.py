@@ -1,9 +1,14 @@
-"""The paper's Figures 2 and 3: two families of designs, their runs, a panel each and a table.
+"""The paper's Figures 2 and 3: two families of designs, their runs, a panel each, a table and a verdict.
 
 Figure 2 shows the displacement u and Figure 3 the velocity u' of the same
 runs: panel (a) fixes c and varies k, panel (b) fixes k and varies c. The
 figure notebooks differ only in which of the two they draw, so everything
 they do is here, once, with the quantity as an argument.
+
+Units are SI, the paper's plain numbers read as one consistent system: m in
+kg, c in N s/m, k in N/m, F in N, so u is in m and u' in m/s. Under each
+panel, `panel_markdown` sets what the paper says of it against what the run
+shows, with the windows and the trend tests of `backpack.audit`.
 """
 from __future__ import annotations
 
