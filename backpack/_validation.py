@@ -6,7 +6,11 @@ and says what is allowed.
 """
 from __future__ import annotations
 
+import math
 import numbers
+
+import os
+from pathlib import Path
 
 import numpy as np
 
@@ -126,4 +130,44 @@ def time_grid(t, *, evenly_spaced: bool = False, name: str = "t") -> np.ndarray:
 def choice(name: str, value, allowed) -> str:
     if value not in allowed:
         raise ValueError(f"`{name}` must be one of {sorted(allowed)}, got {value!r}")
+    return value
+
+
+def text_lines(what: str, path):
+    """The lines of the UTF-8 text file `path`, or an error that says what the file was for.
+
+    `what` names the file in messages, e.g. ``"trunk signal file"``. Returns
+    ``(Path, list of str)``.
+    """
+    if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"`path` must be a file name (str or os.PathLike), got {path!r}")
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{what} '{path}' does not exist")
+    if not path.is_file():
+        raise ValueError(f"{what} '{path}' is not a regular file (a directory?)")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{what} '{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    return path, text.splitlines()
+
+
+def where_in_file(path, line, column=None) -> str:
+    """``'file', line 12, column 'x'``: the place a message about a data file points to."""
+    return f"'{path}', line {line}" + (f", column '{column}'" if column else "")
+
+
+def cell_number(path, line, column, cell: str, unit: str = "") -> float:
+    """The finite number in one cell of a data file, or an error naming file, line and column."""
+    text = cell.strip()
+    if not text:
+        expected = f"a number ({unit})" if unit else "a number"
+        raise ValueError(f"{where_in_file(path, line, column)}: the cell is empty, expected {expected}")
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{where_in_file(path, line, column)}: {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{where_in_file(path, line, column)}: {text!r} is not a finite number")
     return value

@@ -37,11 +37,9 @@ References
 from __future__ import annotations
 
 import math
-import os
 import re
 from dataclasses import dataclass, field
 from datetime import datetime
-from pathlib import Path
 
 import numpy as np
 from scipy import signal
@@ -185,44 +183,12 @@ class TrunkAcceleration:
         return self.t.size / self.fs
 
 
-def _open_lines(path):
-    if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
-        raise TypeError(f"`path` must be a file name (str or os.PathLike), got {path!r}")
-    path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"accelerometer file '{path}' does not exist")
-    if not path.is_file():
-        raise ValueError(f"accelerometer file '{path}' is not a regular file (a directory?)")
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"accelerometer file '{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    return path, text.splitlines()
-
-
-def _where(path, line, column=None):
-    return f"'{path}', line {line}" + (f", column '{column}'" if column else "")
-
-
-def _number(path, line, column, cell):
-    text = cell.strip()
-    if not text:
-        raise ValueError(f"{_where(path, line, column)}: the cell is empty, expected a number (g)")
-    try:
-        value = float(text)
-    except ValueError:
-        raise ValueError(f"{_where(path, line, column)}: {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{_where(path, line, column)}: {text!r} is not a finite number")
-    return value
-
-
 def _timestamp_seconds(path, line, text):
     try:
         stamp = datetime.strptime(text.strip(), _TIMESTAMP_FORMAT)
     except ValueError:
         raise ValueError(
-            f"{_where(path, line, TIMESTAMP_COLUMN)}: {text.strip()!r} is not a timestamp like "
+            f"{check.where_in_file(path, line, TIMESTAMP_COLUMN)}: {text.strip()!r} is not a timestamp like "
             f"'2019-08-06 10:25:50:020' (date, time, milliseconds)"
         ) from None
     return stamp.timestamp() if stamp.tzinfo else (stamp - datetime(1970, 1, 1)).total_seconds()
@@ -236,9 +202,9 @@ def _header_frequency(path, header):
             try:
                 value = float(number)
             except ValueError:
-                raise ValueError(f"{_where(path, line_no)}: measurement frequency {text!r} is not a number of Hz") from None
+                raise ValueError(f"{check.where_in_file(path, line_no)}: measurement frequency {text!r} is not a number of Hz") from None
             if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{_where(path, line_no)}: measurement frequency {text!r} must be positive")
+                raise ValueError(f"{check.where_in_file(path, line_no)}: measurement frequency {text!r} must be positive")
             return value, line_no
     return None, None
 
@@ -254,7 +220,7 @@ def _check_units(path, header):
             axis = match.group(1) if match else None
         elif key == "units" and axis is not None:
             if value.lower() != "g":
-                raise ValueError(f"{_where(path, line_no)}: the {axis}-axis is in {value!r}; the reader expects g")
+                raise ValueError(f"{check.where_in_file(path, line_no)}: the {axis}-axis is in {value!r}; the reader expects g")
             axis = None
 
 
@@ -326,7 +292,7 @@ def read_accelerometer_csv(path, *, filter: TrunkFilter = TrunkFilter(), gravity
     gravity_tolerance = check.fraction("gravity_tolerance", gravity_tolerance)
     max_jitter = float(check.positive("max_jitter", max_jitter))
     check.choice("gaps", gaps, ("raise", "longest"))
-    path, lines = _open_lines(path)
+    path, lines = check.text_lines("accelerometer file", path)
 
     header, rows = [], []
     for line_no, text in enumerate(lines, start=1):
@@ -348,11 +314,11 @@ def read_accelerometer_csv(path, *, filter: TrunkFilter = TrunkFilter(), gravity
     for j, (line_no, cells) in enumerate(rows):
         if len(cells) < 1 + len(AXES):
             missing = AXES[len(cells) - 1] if len(cells) >= 1 else AXES[0]
-            raise ValueError(f"{_where(path, line_no)}: {len(cells)} cells, no '{missing}' axis: a row needs "
+            raise ValueError(f"{check.where_in_file(path, line_no)}: {len(cells)} cells, no '{missing}' axis: a row needs "
                              f"a timestamp and the {', '.join(AXES)} axes")
         seconds[j] = _timestamp_seconds(path, line_no, cells[0])
         for i, axis in enumerate(AXES):
-            raw[j, i] = _number(path, line_no, axis, cells[1 + i])
+            raw[j, i] = check.cell_number(path, line_no, axis, cells[1 + i], unit="g")
     if n < 4:
         raise ValueError(f"accelerometer file '{path}' has {n} data rows; at least 4 are needed")
 
@@ -360,7 +326,7 @@ def read_accelerometer_csv(path, *, filter: TrunkFilter = TrunkFilter(), gravity
     line_of = [line_no for line_no, _ in rows]
     for j in np.flatnonzero(dt <= 0)[:1]:
         what = "repeats" if dt[j] == 0 else "goes back from"
-        raise ValueError(f"{_where(path, line_of[j + 1], TIMESTAMP_COLUMN)}: the timestamp {what} the one on line "
+        raise ValueError(f"{check.where_in_file(path, line_of[j + 1], TIMESTAMP_COLUMN)}: the timestamp {what} the one on line "
                          f"{line_of[j]} ({rows[j][1][0].strip()!r}); timestamps must increase")
     step = float(np.median(dt))
     bad = np.flatnonzero(np.abs(dt - step) > max_jitter)
@@ -380,14 +346,14 @@ def read_accelerometer_csv(path, *, filter: TrunkFilter = TrunkFilter(), gravity
     if bad.size:
         j = int(bad[0])
         raise ValueError(
-            f"{_where(path, line_of[j + 1], TIMESTAMP_COLUMN)}: uneven sampling, the step from line {line_of[j]} is "
+            f"{check.where_in_file(path, line_of[j + 1], TIMESTAMP_COLUMN)}: uneven sampling, the step from line {line_of[j]} is "
             f"{dt[j] * 1e3:.4g} ms, not the record's {step * 1e3:.4g} ms (a gap or a jump; allowed jitter "
             f"{max_jitter * 1e3:g} ms)"
         )
     fs_header, fs_line = _header_frequency(path, header)
     fs_stamps = 1.0 / float(np.mean(dt))
     if fs_header is not None and abs(fs_header - fs_stamps) > 0.01 * fs_header:
-        raise ValueError(f"{_where(path, fs_line)}: the header states {fs_header:g} Hz, but the timestamps are "
+        raise ValueError(f"{check.where_in_file(path, fs_line)}: the header states {fs_header:g} Hz, but the timestamps are "
                          f"{fs_stamps:.4g} Hz apart")
     fs = fs_header if fs_header is not None else fs_stamps
 

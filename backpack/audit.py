@@ -90,8 +90,20 @@ class Check:
         object.__setattr__(self, "passed", bool(self.passed))
 
 
+class Scored:
+    """What holds `checks`: its verdict and reading, computed from them and from nothing else."""
+
+    @property
+    def verdict(self) -> str:
+        return verdict(self.checks)
+
+    @property
+    def reading(self) -> str:
+        return reading(self.checks)
+
+
 @dataclass(frozen=True)
-class Claim:
+class Claim(Scored):
     """A claim of the paper, the plain-language test and its checks; the verdict is computed.
 
     Examples
@@ -113,13 +125,6 @@ class Claim:
         if not self.checks or not all(isinstance(c, Check) for c in self.checks):
             raise TypeError(f"`checks` must be a non-empty sequence of Check, got {self.checks!r}")
 
-    @property
-    def verdict(self) -> str:
-        return verdict(self.checks)
-
-    @property
-    def reading(self) -> str:
-        return reading(self.checks)
 
 
 def verdict(checks) -> str:

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _validation as check
 from . import metrics, paper
-from .audit import RECORD, STEADY, Check, falls, fmt, percent, reading, rises, verdict
+from .audit import RECORD, STEADY, Check, Scored, falls, fmt, percent, reading, rises, verdict
 from .forcing import DEFAULT_HARMONICS, SquareWave
 from .model import Suspension
 from .plotting import family_plot
@@ -125,7 +125,7 @@ SAME_PERIOD = 0.05
 
 
 @dataclass(frozen=True)
-class PanelFinding:
+class PanelFinding(Scored):
     """What the paper says about one panel and what the recomputed panel shows.
 
     Attributes
@@ -150,14 +150,6 @@ class PanelFinding:
     varied: str
     checks: tuple
     measured: dict
-
-    @property
-    def verdict(self) -> str:
-        return verdict(self.checks)
-
-    @property
-    def reading(self) -> str:
-        return reading(self.checks)
 
     def markdown(self) -> str:
         """The "paper says / we see" line, every number and outcome computed."""

@@ -12,11 +12,10 @@ from __future__ import annotations
 import csv
 import difflib
 import math
-import os
-from pathlib import Path
 
 import numpy as np
 
+from . import _validation as check
 from .resolution import column_text
 from .trunk import MIN_SAMPLES, SampledTrunk
 
@@ -29,34 +28,6 @@ ACCELERATION_COLUMN = "a (m/s^2)"
 def _suggest(name, header):
     close = difflib.get_close_matches(name, header, n=1, cutoff=0.4)
     return f" (did you mean '{close[0]}'?)" if close else ""
-
-
-def _parse_cell(path, line, column, cell):
-    text = cell.strip()
-    if not text:
-        raise ValueError(f"'{path}', line {line}, column '{column}': the cell is empty, expected a number")
-    try:
-        value = float(text)
-    except ValueError:
-        raise ValueError(f"'{path}', line {line}, column '{column}': {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise ValueError(f"'{path}', line {line}, column '{column}': {text!r} is not a finite number")
-    return value
-
-
-def _open_lines(path):
-    if isinstance(path, (bytes, bytearray)) or not isinstance(path, (str, os.PathLike)):
-        raise TypeError(f"`path` must be a file name (str or os.PathLike), got {path!r}")
-    path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"trunk signal file '{path}' does not exist")
-    if not path.is_file():
-        raise ValueError(f"trunk signal file '{path}' is not a regular file (a directory?)")
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"trunk signal file '{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    return path, text.splitlines()
 
 
 def _split_header(path, lines, columns):
@@ -114,8 +85,8 @@ def _samples(path, header, header_line, data, time, signal):
                 f"'{path}', line {line_no}: {len(row)} cells, but the header (line {header_line}) "
                 f"has {len(header)} columns"
             )
-        t.append(_parse_cell(path, line_no, time, row[i_time]))
-        values.append(_parse_cell(path, line_no, signal, row[i_signal]))
+        t.append(check.cell_number(path, line_no, time, row[i_time]))
+        values.append(check.cell_number(path, line_no, signal, row[i_signal]))
         lines_of.append(line_no)
     if len(t) < MIN_SAMPLES:
         raise ValueError(f"trunk signal file '{path}' has {len(t)} data rows; at least {MIN_SAMPLES} are needed")
@@ -180,7 +151,7 @@ def read_trunk_csv(path, *, time: str = TIME_COLUMN, displacement: str = DISPLAC
     >>> read_trunk_csv(name).kind
     'displacement'
     """
-    path, lines = _open_lines(path)
+    path, lines = check.text_lines("trunk signal file", path)
     header, header_line, data = _split_header(path, lines, (time, displacement, acceleration))
     signal = _signal_column(path, header, header_line, time, displacement, acceleration)
     kind = "displacement" if signal == displacement else "acceleration"
