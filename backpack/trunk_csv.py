@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import difflib
-import math
 
 import numpy as np
 
