@@ -15,6 +15,8 @@ from .simulate import METHODS, simulate, time_grid
 from .trunk import (HarmonicTrunk, SampledTrunk, read_trunk_csv, step_frequency, walking_speed,
                     write_trunk_csv)
 from .units import G, PER_MM, paper_to_si
+from .identify import (Identification, IdentificationWarning, identify_frequency, identify_time,
+                       pack_acceleration, transfer_function)
 
 __all__ = [
     "BaseResponse", "CubicSuspension", "DEFAULT_HARMONICS", "G", "HarmonicTrunk", "METHODS",
@@ -23,3 +25,5 @@ __all__ = [
     "relative_displacement_gain", "simulate", "simulate_base", "step_frequency", "time_grid",
     "transmissibility", "walking_speed", "write_trunk_csv",
 ]
+__all__ += ["Identification", "IdentificationWarning", "identify_frequency", "identify_time",
+            "pack_acceleration", "transfer_function"]
