@@ -112,6 +112,7 @@ freeze:
 # fast paths against their comparisons, timed side by side on this machine (a few minutes)
 bench: $(STAMP)
 	$(BIN)/python tests/benchmark.py
+	$(BIN)/python tests/benchmark_identify.py
 
 # -- browser test ---------------------------------------------------------------------------
 # the explorer notebook in JupyterLab, driven in headless Chromium (Debian's /usr/bin/chromium);

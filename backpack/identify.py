@@ -143,6 +143,13 @@ class Identification:
         Trunk sensor noise (m/s^2) compensated for, 0 if none.
     notes : tuple of str
         The warnings issued by the fit.
+    fitted : ndarray, shape (n,), or None
+        ``"time"``: the fitted pack acceleration (the measured one with its
+        mean removed, minus the residual), m/s^2.
+    jacobian_covariance : ndarray, shape (2, 2), or None
+        ``"time"``: the textbook s^2 (J^T J)^-1 of the same fit, for
+        comparison only (it ignores the residuals' colour and the trunk
+        noise in the simulation, and is too small).
 
     Examples
     --------
@@ -172,6 +179,8 @@ class Identification:
     fs: float
     trunk_noise: float = 0.0
     notes: tuple = field(default=())
+    fitted: np.ndarray | None = field(default=None, repr=False)
+    jacobian_covariance: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def suspension(self) -> Suspension:
@@ -391,7 +400,7 @@ def _check_band(result_k, m, f, psd, notes):
 
 
 def _finish(method, m, k, c, cov, dof, interval_method, band, coherence, residual, condition, n, fs,
-            sigma, notes):
+            sigma, notes, fitted=None, jacobian_covariance=None):
     r = Identification(method, m, k, c, cov, dof, interval_method, band, coherence, residual, condition,
                        n, fs, sigma, tuple(notes))
     for name in ("k", "c"):
@@ -402,7 +411,7 @@ def _finish(method, m, k, c, cov, dof, interval_method, band, coherence, residua
     for note in notes:
         warnings.warn(note, IdentificationWarning, stacklevel=3)
     return Identification(method, m, k, c, cov, dof, interval_method, band, coherence, residual, condition,
-                          n, fs, sigma, tuple(notes))
+                          n, fs, sigma, tuple(notes), fitted, jacobian_covariance)
 
 
 def identify_frequency(trunk, pack, fs=None, m=None, *, min_coherence=0.5, band=None, nperseg=None,
@@ -695,26 +704,50 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
         k0, c0 = (float(x) for x in check.positive("start", start))
     sol = optimize.least_squares(problem.residual, np.log([k0, c0]), method="lm", xtol=1e-13, ftol=1e-13)
     theta = sol.x
-    if sigma > 0:
-        # bias compensation: minimise |r|^2 - n sigma^2 |g|^2 by Gauss-Newton steps from the fit
-        for _ in range(4):
-            jac, r = _jacobian(problem.residual, theta), problem.residual(theta)
-            grad_c = sigma**2 * problem.n * _jacobian(lambda th: np.atleast_1d(problem.noise_gain(th)), theta)[0]
-            step = np.linalg.solve(jac.T @ jac, 0.5 * grad_c - jac.T @ r)
-            theta = theta + step
-            if np.max(np.abs(step)) < 1e-10:
-                break
-    else:
-        grad_c = np.zeros(2)
     jac, r = _jacobian(problem.residual, theta), problem.residual(theta)
+    if not (np.all(np.isfinite(theta)) and np.all(np.isfinite(jac)) and np.linalg.cond(jac) < 1e10):
+        raise ValueError(
+            f"the output-error fit ended at k = {math.exp(theta[0]):.3g} N/m, c = {math.exp(theta[1]):.3g} N s/m, "
+            f"where the pack's response does not determine them: the record does not excite the suspension "
+            f"(or the signals are not trunk and pack of one walk)")
+    grad_c, hess_c = np.zeros(2), np.zeros((2, 2))
+    notes = []
+    if sigma > 0:
+        # bias compensation: minimise |r|^2 - C with C = n sigma^2 |g|^2, by Newton steps from the
+        # plain fit; C's curvature belongs in the Hessian (and in the sandwich's bread below)
+        def compensation_gradient(th):
+            return sigma**2 * problem.n * _jacobian(lambda x: np.atleast_1d(problem.noise_gain(x)), th, 1e-4)[0]
+
+        plain = theta, jac, r
+        for _ in range(8):
+            grad_c = compensation_gradient(theta)
+            hess_c = _jacobian(compensation_gradient, theta, 1e-4)
+            hess_c = 0.5 * (hess_c + hess_c.T)
+            curvature = jac.T @ jac - 0.5 * hess_c
+            if np.linalg.eigvalsh(curvature)[0] <= 0:
+                break
+            step = np.linalg.solve(curvature, 0.5 * grad_c - jac.T @ r)
+            # damped: at most a quarter in ln k or ln c per step
+            theta = theta + step * min(1.0, 0.25 / np.max(np.abs(step)))
+            jac, r = _jacobian(problem.residual, theta), problem.residual(theta)
+            if np.max(np.abs(step)) < 1e-9:
+                break
+        grad_c = compensation_gradient(theta)
+        hess_c = _jacobian(compensation_gradient, theta, 1e-4)
+        hess_c = 0.5 * (hess_c + hess_c.T)
+        if (np.linalg.eigvalsh(jac.T @ jac - 0.5 * hess_c)[0] <= 0
+                or np.max(np.abs(theta - plain[0])) > 1.0):
+            theta, jac, r = plain
+            grad_c, hess_c = np.zeros(2), np.zeros((2, 2))
+            notes.append("the bias compensation for the trunk noise did not converge (the noise swamps the "
+                         "band around f_n); the estimate is the plain output-error fit, biased by that noise")
     edges = np.linspace(0, u.size, n_blocks + 1).round().astype(int)
     scores = np.array([jac[a:b].T @ r[a:b] for a, b in zip(edges[:-1], edges[1:])])
     scores -= 0.5 * grad_c / n_blocks
     scores -= scores.mean(axis=0)
-    bread = np.linalg.inv(jac.T @ jac)
+    bread = np.linalg.inv(jac.T @ jac - 0.5 * hess_c)
     cov = bread @ (scores.T @ scores * n_blocks / (n_blocks - 1)) @ bread
     k, c = (float(x) for x in np.exp(theta))
-    notes = []
     f = np.fft.rfftfreq(u.size, 1.0 / fs)
     _check_band(k, m, f, np.abs(np.fft.rfft(u)) ** 2, notes)
     return _finish("time", m, k, c, cov, n_blocks - 1,
@@ -722,4 +755,5 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
                    f"degrees of freedom" + (", bias-compensated for the trunk noise" if sigma > 0 else ""),
                    *_coherent_band(transfer_function(u, y, fs, trunk_noise=trunk_noise), min_coherence, fs),
                    float(np.sqrt(np.mean(r**2) / np.mean(y**2))),
-                   float(np.linalg.cond(jac)), u.size, fs, sigma, notes)
+                   float(np.linalg.cond(jac)), u.size, fs, sigma, notes, y - r,
+                   float(r @ r) / (u.size - 5) * np.linalg.inv(jac.T @ jac))
