@@ -29,8 +29,8 @@ the time-domain fit carries an offset of its own.
 
 Uncertainty. The trunk signal's noise enters the simulation itself (errors
 in variables) and the residuals are coloured, so the textbook covariance
-s^2 (J^T J)^-1 of the output-error fit is too small (it covered the truth in
-about half the runs of a Monte Carlo study). `identify_time` uses instead a
+s^2 (J^T J)^-1 of the output-error fit is too small (notebook 8 counts how
+often it covers the truth). `identify_time` uses instead a
 block (cluster-robust) sandwich covariance: the record is cut into
 `N_BLOCKS` contiguous blocks, each block's contribution to the gradient of
 the cost is its score, and the spread of the scores replaces s^2 J^T J
@@ -43,8 +43,10 @@ favours less responsive designs; Soderstrom 2018, Ch. 5). Given the trunk
 sensor's noise level `trunk_noise` (white noise, standard deviation in
 m/s^2: a datasheet's noise density times the square root of the bandwidth,
 or the spread of a recording at rest), that term is subtracted from the
-cost (bias-compensated least squares), and the frequency-domain H1 gets the
-same noise power taken off the trunk spectrum.
+cost (bias-compensated least squares, solved by Newton steps from the plain
+fit, the curvature of the subtracted term included in the sandwich's bread),
+and the frequency-domain H1 gets the same noise power taken off the trunk
+spectrum.
 
 All intervals are in ln k and ln c, so they are positive, and f_n and zeta,
 linear in ln k and ln c, inherit them exactly.
@@ -410,8 +412,16 @@ def _finish(method, m, k, c, cov, dof, interval_method, band, coherence, residua
                          f"than the estimate {getattr(r, name):.3g}: the record does not determine {name}")
     for note in notes:
         warnings.warn(note, IdentificationWarning, stacklevel=3)
-    return Identification(method, m, k, c, cov, dof, interval_method, band, coherence, residual, condition,
-                          n, fs, sigma, tuple(notes), fitted, jacobian_covariance)
+    return Identification(method, m, k, c, _frozen(cov), dof, interval_method, band, coherence, residual, condition,
+                          n, fs, sigma, tuple(notes), _frozen(fitted), _frozen(jacobian_covariance))
+
+
+def _frozen(arr):
+    if arr is None:
+        return None
+    arr = np.array(arr, float)
+    arr.flags.writeable = False
+    return arr
 
 
 def identify_frequency(trunk, pack, fs=None, m=None, *, min_coherence=0.5, band=None, nperseg=None,
