@@ -32,7 +32,8 @@ in variables) and the residuals are coloured, so the textbook covariance
 s^2 (J^T J)^-1 of the output-error fit is too small (notebook 8 counts how
 often it covers the truth). `identify_time` uses instead a
 block (cluster-robust) sandwich covariance: the record is cut into
-`N_BLOCKS` contiguous blocks, each block's contribution to the gradient of
+contiguous blocks (`N_BLOCKS` at most, each at least `BLOCK_DECAY_TIMES`
+decay times of the pack long), each block's contribution to the gradient of
 the cost is its score, and the spread of the scores replaces s^2 J^T J
 (Liang & Zeger 1986; Cameron & Miller 2015). Blocks several decay times long
 carry the residuals' correlation within themselves; the interval uses
@@ -44,7 +45,7 @@ sensor's noise level `trunk_noise` (white noise, standard deviation in
 m/s^2: a datasheet's noise density times the square root of the bandwidth,
 or the spread of a recording at rest), that term is subtracted from the
 cost (bias-compensated least squares, solved by Newton steps from the plain
-fit, the curvature of the subtracted term included in the sandwich's bread),
+fit, with the full Hessian of the compensated cost as the sandwich's bread),
 and the frequency-domain H1 gets the same noise power taken off the trunk
 spectrum.
 
@@ -90,8 +91,13 @@ from .trunk import SampledTrunk
 
 #: the shortest record accepted, in periods of the trunk signal's dominant frequency
 MIN_PERIODS = 20
-#: contiguous blocks of the block sandwich covariance of `identify_time`
+#: the most contiguous blocks of the block sandwich covariance of `identify_time`
 N_BLOCKS = 10
+#: the fewest blocks (Student's t then has 2 degrees of freedom)
+MIN_BLOCKS = 3
+#: a block lasts at least this many decay times 1 / (zeta omega0) = 2 m / c of the fitted pack, so
+#: that the residuals' correlation stays (mostly) within blocks
+BLOCK_DECAY_TIMES = 4.0
 #: confidence level of every interval
 CONFIDENCE = 0.95
 #: bins above this fraction of the Nyquist frequency are left out of the frequency fit: there
@@ -512,6 +518,18 @@ def _coherent_band(est, min_coherence, fs):
     return (float(f[sel][0]), float(f[sel][-1])), float(est.coherence[sel].mean())
 
 
+def _hessian(fun, theta, step=1e-3):
+    """Central second differences of a scalar function of ln k, ln c (truncation ~1e-6 relative)."""
+    h = np.zeros((2, 2))
+    f0 = fun(theta)
+    e = np.eye(2) * step
+    for i in range(2):
+        h[i, i] = (fun(theta + e[i]) - 2.0 * f0 + fun(theta - e[i])) / step**2
+    h[0, 1] = h[1, 0] = (fun(theta + e[0] + e[1]) - fun(theta + e[0] - e[1]) - fun(theta - e[0] + e[1])
+                         + fun(theta - e[0] - e[1])) / (4.0 * step**2)
+    return h
+
+
 def _jacobian(fun, theta, step=1e-6):
     """Central differences in ln k, ln c (the residuals are smooth, so 1e-6 leaves ~1e-10 error)."""
     cols = []
@@ -661,7 +679,7 @@ class _OutputError:
         return float(g @ g)
 
 
-def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None, n_blocks=N_BLOCKS,
+def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None, n_blocks=None,
                   min_coherence=0.5) -> Identification:
     """k and c by output error: simulate the pack on the measured trunk, fit its acceleration.
 
@@ -682,8 +700,10 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
         the fit is bias-compensated for it; without it, a noisy trunk signal
         biases k and c (see the module notes).
     n_blocks : int, optional
-        Blocks of the sandwich covariance (default `N_BLOCKS`); each should
-        last several decay times 1 / (zeta omega0) of the pack.
+        Blocks of the sandwich covariance. Default: as many as fit
+        `BLOCK_DECAY_TIMES` decay times 2 m / c of the fitted pack each,
+        between `MIN_BLOCKS` and `N_BLOCKS`; a lightly damped pack on a short
+        record gets few blocks and so wide intervals.
     min_coherence : float, optional
         The coherence that defines the `band` reported in the diagnostics.
 
@@ -702,9 +722,10 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
         raise TypeError("`m`, the pack's mass in kg, is needed")
     u, y, fs, m = _prepare(trunk, pack, fs, m)
     sigma = _noise(trunk_noise)
-    n_blocks = check.positive_int("n_blocks", n_blocks)
-    if not 2 <= n_blocks <= u.size // 32:
-        raise ValueError(f"`n_blocks` must be between 2 and {u.size // 32} for {u.size} samples, got {n_blocks}")
+    if n_blocks is not None:
+        n_blocks = check.positive_int("n_blocks", n_blocks)
+        if not 2 <= n_blocks <= u.size // 32:
+            raise ValueError(f"`n_blocks` must be between 2 and {u.size // 32} for {u.size} samples, got {n_blocks}")
     problem = _OutputError(u, y, fs, m)
     if start is None:
         k0, c0 = problem.grid_start()
@@ -720,50 +741,62 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
             f"the output-error fit ended at k = {math.exp(theta[0]):.3g} N/m, c = {math.exp(theta[1]):.3g} N s/m, "
             f"where the pack's response does not determine them: the record does not excite the suspension "
             f"(or the signals are not trunk and pack of one walk)")
-    grad_c, hess_c = np.zeros(2), np.zeros((2, 2))
     notes = []
+
+    def cost(th):
+        r_ = problem.residual(th)
+        return float(r_ @ r_) - (sigma**2 * problem.n * problem.noise_gain(th) if sigma > 0 else 0.0)
+
+    def compensation_gradient(th):
+        if sigma == 0:
+            return np.zeros(2)
+        return sigma**2 * problem.n * _jacobian(lambda x: np.atleast_1d(problem.noise_gain(x)), th, 1e-4)[0]
+
     if sigma > 0:
         # bias compensation: minimise |r|^2 - C with C = n sigma^2 |g|^2, by Newton steps from the
-        # plain fit; C's curvature belongs in the Hessian (and in the sandwich's bread below)
-        def compensation_gradient(th):
-            return sigma**2 * problem.n * _jacobian(lambda x: np.atleast_1d(problem.noise_gain(x)), th, 1e-4)[0]
-
+        # plain fit, with the full Hessian: the input noise in r makes r . r'' matter (it cancels
+        # against part of C''), so the Gauss-Newton J^T J alone would misstate the curvature
         plain = theta, jac, r
         for _ in range(8):
-            grad_c = compensation_gradient(theta)
-            hess_c = _jacobian(compensation_gradient, theta, 1e-4)
-            hess_c = 0.5 * (hess_c + hess_c.T)
-            curvature = jac.T @ jac - 0.5 * hess_c
-            if np.linalg.eigvalsh(curvature)[0] <= 0:
+            hess = _hessian(cost, theta)
+            if np.linalg.eigvalsh(hess)[0] <= 0:
                 break
-            step = np.linalg.solve(curvature, 0.5 * grad_c - jac.T @ r)
+            step = -np.linalg.solve(hess, 2.0 * jac.T @ r - compensation_gradient(theta))
             # damped: at most a quarter in ln k or ln c per step
             theta = theta + step * min(1.0, 0.25 / np.max(np.abs(step)))
             jac, r = _jacobian(problem.residual, theta), problem.residual(theta)
             if np.max(np.abs(step)) < 1e-9:
                 break
-        grad_c = compensation_gradient(theta)
-        hess_c = _jacobian(compensation_gradient, theta, 1e-4)
-        hess_c = 0.5 * (hess_c + hess_c.T)
-        if (np.linalg.eigvalsh(jac.T @ jac - 0.5 * hess_c)[0] <= 0
-                or np.max(np.abs(theta - plain[0])) > 1.0):
+        hess = _hessian(cost, theta)
+        if np.linalg.eigvalsh(hess)[0] <= 0 or np.max(np.abs(theta - plain[0])) > 1.0:
             theta, jac, r = plain
-            grad_c, hess_c = np.zeros(2), np.zeros((2, 2))
+            sigma_used = 0.0
             notes.append("the bias compensation for the trunk noise did not converge (the noise swamps the "
                          "band around f_n); the estimate is the plain output-error fit, biased by that noise")
+            hess = _hessian(lambda th: float(problem.residual(th) @ problem.residual(th)), theta)
+        else:
+            sigma_used = sigma
+    else:
+        sigma_used = 0.0
+        hess = _hessian(cost, theta)
+    grad_c = compensation_gradient(theta) if sigma_used > 0 else np.zeros(2)
+    if n_blocks is None:
+        decay = 2.0 * m / math.exp(theta[1])
+        n_blocks = int(np.clip(u.size / fs // (BLOCK_DECAY_TIMES * decay), MIN_BLOCKS, N_BLOCKS))
     edges = np.linspace(0, u.size, n_blocks + 1).round().astype(int)
+    # each block's share of the gradient of the cost (halved), the compensation shared out evenly
     scores = np.array([jac[a:b].T @ r[a:b] for a, b in zip(edges[:-1], edges[1:])])
     scores -= 0.5 * grad_c / n_blocks
     scores -= scores.mean(axis=0)
-    bread = np.linalg.inv(jac.T @ jac - 0.5 * hess_c)
+    bread = np.linalg.inv(0.5 * hess)
     cov = bread @ (scores.T @ scores * n_blocks / (n_blocks - 1)) @ bread
     k, c = (float(x) for x in np.exp(theta))
     f = np.fft.rfftfreq(u.size, 1.0 / fs)
     _check_band(k, m, f, np.abs(np.fft.rfft(u)) ** 2, notes)
     return _finish("time", m, k, c, cov, n_blocks - 1,
                    f"block sandwich over {n_blocks} contiguous blocks, Student t with {n_blocks - 1} "
-                   f"degrees of freedom" + (", bias-compensated for the trunk noise" if sigma > 0 else ""),
+                   f"degrees of freedom" + (", bias-compensated for the trunk noise" if sigma_used > 0 else ""),
                    *_coherent_band(transfer_function(u, y, fs, trunk_noise=trunk_noise), min_coherence, fs),
                    float(np.sqrt(np.mean(r**2) / np.mean(y**2))),
-                   float(np.linalg.cond(jac)), u.size, fs, sigma, notes, y - r,
+                   float(np.linalg.cond(jac)), u.size, fs, sigma_used, notes, y - r,
                    float(r @ r) / (u.size - 5) * np.linalg.inv(jac.T @ jac))
