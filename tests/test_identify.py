@@ -188,8 +188,11 @@ def test_unexcited_band_around_f_n_warns():
     k = M * (2 * np.pi * 12.0) ** 2
     pack = pack_acceleration(trunk, FS, M, 0.3 * 2 * np.sqrt(k * M), k)
     pack = pack + 0.01 * np.random.default_rng(0).standard_normal(t.size)
-    with pytest.warns(IdentificationWarning, match="band around the natural frequency is not excited"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IdentificationWarning)
         identify_time(trunk, pack, FS, M)
+    # the wide interval of c that follows is warned about too
+    assert any("band around the natural frequency is not excited" in str(w.message) for w in caught)
 
 
 def test_interval_wider_than_the_estimate_warns():
