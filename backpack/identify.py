@@ -779,6 +779,8 @@ def identify_time(trunk, pack, fs=None, m=None, *, start=None, trunk_noise=None,
     else:
         sigma_used = 0.0
         hess = _hessian(cost, theta)
+    if np.linalg.eigvalsh(hess)[0] <= 0:
+        hess = 2.0 * jac.T @ jac             # Gauss-Newton, positive by the rank check above
     grad_c = compensation_gradient(theta) if sigma_used > 0 else np.zeros(2)
     if n_blocks is None:
         decay = 2.0 * m / math.exp(theta[1])
