@@ -110,14 +110,21 @@ def main():
             print(f"| {m:g} | {k:g} | {zeta:g} | {f_n:.2f} | {snr:g} | {100 * stats[0]:.2f} % | {100 * stats[1]:.2f} % "
                   f"| {100 * stats[2]:.2f} % | {100 * stats[3]:.2f} % | {100 * stats[4]:.0f} % | {100 * stats[5]:.0f} % "
                   f"| {failed} | {100 * np.nanmedian(fk):.2f} % | {1e3 * t_med:.0f} ms |", flush=True)
-            label = f"m {m:g}, k {k:g}, zeta {zeta:g}, {snr:g} dB"
+            decay = 2 * m / (2 * zeta * np.sqrt(k * m))
+            label = (f"m {m:g}, k {k:g}, zeta {zeta:g}, {snr:g} dB (decay time 2 m / c = {decay:.2g} s, "
+                     f"{trunk.size / fs / decay:.0f} decay times in the record)")
             if snr == 20.0 and stats[0] > 0.01:
                 misses.append(f"{label}: median |dk|/k {100 * stats[0]:.2f} % > 1 %")
             if snr == 20.0 and stats[2] > 0.05:
                 misses.append(f"{label}: median |dzeta|/zeta {100 * stats[2]:.2f} % > 5 %")
+            # a true 95 % rate lies outside 90-98 % by chance in about 1 cell in 10 at 100 seeds; two
+            # binomial standard errors either side of 95 % separates chance from a real shortfall
+            band = 2 * np.sqrt(0.95 * 0.05 / seeds)
             for name, rate in (("k", stats[4]), ("zeta", stats[5])):
                 if not 0.90 <= rate <= 0.98:
-                    misses.append(f"{label}: coverage of {name} {100 * rate:.0f} % outside 90-98 %")
+                    chance = "within" if abs(rate - 0.95) <= band else "beyond"
+                    misses.append(f"{label}: coverage of {name} {100 * rate:.0f} % outside 90-98 % "
+                                  f"({chance} two binomial standard errors of 95 %)")
 
     # speed: a 60 s record at 50 Hz (the longest bouts joined), one design
     record = np.concatenate([np.asarray(b.acceleration, float) for b in bouts[:3]])[: int(60 * fs)]
@@ -139,6 +146,9 @@ def main():
         print("targets missed:")
         for line in misses:
             print(f"  {line}")
+        print("why: the residuals of a lightly damped pack stay correlated for several decay times 2 m / c; the "
+              "sandwich needs blocks of at least 4 of them, so a record of few decay times has few, partly "
+              "correlated blocks and its intervals come out somewhat narrow")
     else:
         print("targets   all met")
 
