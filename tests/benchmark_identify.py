@@ -146,9 +146,10 @@ def main():
         print("targets missed:")
         for line in misses:
             print(f"  {line}")
-        print("why: the residuals of a lightly damped pack stay correlated for several decay times 2 m / c; the "
-              "sandwich needs blocks of at least 4 of them, so a record of few decay times has few, partly "
-              "correlated blocks and its intervals come out somewhat narrow")
+        print("why: misses beyond chance are lightly damped packs. Their residuals stay correlated for several "
+              "decay times 2 m / c, so the sandwich has few, partly correlated blocks (each at least 4 decay "
+              "times), and their zeta estimate is far from normal (see its p95); both make the intervals "
+              "somewhat narrow")
     else:
         print("targets   all met")
 
