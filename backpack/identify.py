@@ -325,7 +325,7 @@ class TransferEstimate:
     def relative_error(self):
         """Random error of |H1| relative to |H| (one standard deviation), ``sqrt(1 - g^2) / (|g| sqrt(2 n))``.
 
-        Bendat & Piersol (2010), Eq. (9.73); also the standard deviation of the phase in rad.
+        Bendat & Piersol (2010), Ch. 9; also the standard deviation of the phase in rad.
         """
         g2 = np.clip(self.coherence, 1e-12, 1.0)
         return np.sqrt((1.0 - g2) / (2.0 * self.n_averages * g2))
