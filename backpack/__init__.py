@@ -17,6 +17,8 @@ from .solvers import METHODS
 from .trunk import (HarmonicTrunk, SampledTrunk, read_trunk_csv, step_frequency, walking_speed,
                     write_trunk_csv)
 from .units import G, PER_MM, paper_to_si
+from .identify import (Identification, IdentificationWarning, identify_frequency, identify_time,
+                       pack_acceleration, transfer_function)
 
 __all__ = [
     "BaseResponse", "CubicSuspension", "DEFAULT_HARMONICS", "G", "HarmonicTrunk", "METHODS",
@@ -33,3 +35,5 @@ from .datasets import gaitpy_demo_path, walking_bouts
 
 __all__ += ["BoutParameters", "TrunkFilter", "WalkingBout", "detect_bouts", "estimate_step_frequency",
             "gaitpy_demo_path", "read_accelerometer_csv", "walking_bouts"]
+__all__ += ["Identification", "IdentificationWarning", "identify_frequency", "identify_time",
+            "pack_acceleration", "transfer_function"]
