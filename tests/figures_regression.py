@@ -80,6 +80,9 @@ TOLERANCES = {
     "measured_spectrum": Tolerance(2, "Welch estimates (FFTs of a few hundred points): " + ROUNDING),
     "measured_response": Tolerance(2, "RK4 on a spline through the recording: " + ROUNDING),
     "measured_map": Tolerance(2, "RMS and peaks of RK4 runs on a grid: " + ROUNDING),
+    "identification_transfer": Tolerance(2, "Welch H1 estimates and the fitted transmissibility of a seeded "
+                                         "synthetic record: " + ROUNDING),
+    "identification_traces": Tolerance(2, "a seeded synthetic record and the fitted pack: " + ROUNDING),
     "explorer_snapshot": Tolerance(2, "one RK4 run and its closed-form parts: " + ROUNDING),
 }
 
