@@ -131,7 +131,7 @@ freeze:
 
 # -- benchmark ----------------------------------------------------------------------------
 # fast paths against their comparisons, timed side by side on this machine (a few minutes)
-bench: $(STAMP)
+bench: $(STAMP) $(DATA)
 	$(BIN)/python tests/benchmark.py
 	$(BIN)/python tests/benchmark_identify.py
 
