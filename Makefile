@@ -20,12 +20,15 @@ NAMES     := $(basename $(notdir $(NOTEBOOKS)))
 EXECUTED  := $(NAMES:%=$(BUILD)/executed/%.ipynb)
 PACKAGE   := $(wildcard backpack/*.py backpack/*/*.py)
 
-.PHONY: help env figures notebooks test unit nbval lab bench clean freeze browser-test
+.PHONY: help env figures notebooks test unit nbval lab bench clean freeze browser-test binder-test html site-test
 
 help:
 	@echo "make figures    rebuild every figure in figures/ (runs the notebooks headless)"
 	@echo "make test       unit tests, notebook output checks (nbval), parameterised runs"
 	@echo "make browser-test  the explorer notebook in JupyterLab, in headless Chromium"
+	@echo "make binder-test   the Binder (repo2docker) build: its Dockerfile and its install step"
+	@echo "make html       the committed notebooks as a static site in build/html/ (works offline)"
+	@echo "make site-test  that site in headless Chromium with the network blocked"
 	@echo "make bench      time the fast paths against their comparisons"
 	@echo "make notebooks  re-execute the committed notebooks in place (refresh their outputs)"
 	@echo "make lab        open JupyterLab on notebooks/"
@@ -36,8 +39,11 @@ env: $(STAMP)
 $(STAMP): environment.txt pyproject.toml
 	rm -rf $(VENV)
 	$(PYTHON3) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@# pip only installs uv (pinned in environment.txt), which installs the exact pins several
+	@# times faster; --no-deps: the pins are the whole environment, nothing else is resolved
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps $$(grep '^uv==' environment.txt)
+	$(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps -r environment.txt
+	$(BIN)/uv pip install --quiet --python $(BIN)/python --no-deps --no-build-isolation -e .
 	touch $@
 
 # -- figures ---------------------------------------------------------------------
@@ -84,7 +90,7 @@ notebooks: $(STAMP)
 test: unit nbval
 
 unit: $(STAMP)
-	$(BIN)/python -m pytest -q -p no:cacheprovider --doctest-modules backpack tests --ignore=tests/browser
+	$(BIN)/python -m pytest -q -p no:cacheprovider --doctest-modules backpack tests --ignore=tests/browser --ignore=tests/binder --ignore=tests/site
 
 nbval: $(STAMP)
 ifeq ($(NOTEBOOKS),)
@@ -103,9 +109,11 @@ clean:
 # re-pin: install the newest versions of the direct requirements and record everything
 freeze:
 	rm -rf $(BUILD)/freeze && $(PYTHON3) -m venv $(BUILD)/freeze
-	$(BUILD)/freeze/bin/pip install --quiet numpy scipy matplotlib jupyterlab ipykernel papermill nbval pytest ipywidgets ipympl playwright
+	$(BUILD)/freeze/bin/pip install --quiet numpy scipy matplotlib jupyterlab ipykernel papermill nbval pytest ipywidgets ipympl playwright \
+	  jupyter-server-mathjax uv
 	(echo "# Exact pins of everything installed into .venv (pip freeze of a working environment)."; \
 	 echo "# Regenerate with: make freeze"; \
+	 $(BUILD)/freeze/bin/python -c 'import sys; print("# frozen with Python %d.%d" % sys.version_info[:2])'; \
 	 $(BUILD)/freeze/bin/pip freeze --all | grep -v -e '^pip==' -e '^setuptools==' ; echo setuptools==80.9.0) > environment.txt
 
 # -- benchmark ----------------------------------------------------------------------------
@@ -118,3 +126,18 @@ bench: $(STAMP)
 # everything it writes stays in build/browser/, screenshots included
 browser-test: $(STAMP)
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/browser
+
+# -- Binder ------------------------------------------------------------------------------------
+# the Dockerfile repo2docker would build (repo2docker in a throwaway venv under build/binder/)
+# and .binder/postBuild run on a fresh environment; needs the package index
+binder-test: $(STAMP)
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/binder
+
+# -- static site ---------------------------------------------------------------------------------
+# the committed notebooks (not re-executed), an index from the README's table, the figures and a
+# bundled MathJax in build/html/; site-test opens it in headless Chromium with non-local requests blocked
+html: $(STAMP)
+	$(BIN)/python -m backpack.site $(BUILD)/html
+
+site-test: html
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/site

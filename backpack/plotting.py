@@ -93,6 +93,12 @@ def panel_label(ax, letter: str) -> None:
 def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Path]:
     """Write `fig` as ``name.png`` and ``name.pdf``, and `data` as ``name.csv``, into `output_dir`.
 
+    Each format is rendered once. In a notebook the inline display of `fig`
+    that follows (``plt.show()``, ``display(fig)`` or the end of the cell)
+    shows the PNG just written, at the size an inline figure has, instead of
+    rendering the figure a third time; a change to `fig` after saving makes
+    the display render it afresh. A live ipympl figure is left to its widget.
+
     Parameters
     ----------
     fig : matplotlib.figure.Figure
@@ -112,12 +118,53 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / f"{name}.png", out / f"{name}.pdf"]
-    fig.savefig(written[0], dpi=200, metadata=_PNG_METADATA)
+    fig.savefig(written[0], dpi=_PNG_DPI, metadata=_PNG_METADATA)
     fig.savefig(written[1], metadata=_PDF_METADATA)
+    _display_saved_png(fig, written[0])
     if data is not None:
         written.append(out / f"{name}.csv")
         write_csv(written[-1], data)
     return written
+
+
+_PNG_DPI = 200
+
+
+def _display_saved_png(fig, png: Path) -> None:
+    """Under IPython, let the next display of `fig` show `png` while `fig` is unchanged since it was saved."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return
+    shell = get_ipython()
+    if shell is None or type(fig.canvas).__module__.startswith("ipympl"):
+        return
+    from matplotlib.figure import Figure
+
+    formatter = shell.display_formatter.formatters["image/png"]
+    current = formatter.lookup_by_type(Figure) if Figure in formatter.type_printers else None
+    if not getattr(current, "_backpack_saved_png", False):
+        formatter.for_type(Figure, _saved_png_printer(current))
+    raw = png.read_bytes()
+    # a PNG's IHDR chunk holds width and height at bytes 16-24; shown at the inline dpi's size
+    width, height = (int.from_bytes(raw[i:i + 4], "big") for i in (16, 20))
+    scale = fig.dpi / _PNG_DPI
+    fig._backpack_png = (raw, {"width": round(width * scale), "height": round(height * scale)})
+    # savefig marks the figure stale when it restores the dpi: it now shows what was saved,
+    # and any later change to an artist marks it stale again, which drops the saved PNG
+    fig.stale = False
+
+
+def _saved_png_printer(fallback):
+    def printer(fig):
+        saved = getattr(fig, "_backpack_png", None)
+        if saved is not None and not fig.stale:
+            return saved
+        fig._backpack_png = None
+        return fallback(fig) if fallback is not None else None
+
+    printer._backpack_saved_png = True
+    return printer
 
 
 def write_csv(path, data: dict) -> None:
