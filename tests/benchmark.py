@@ -22,7 +22,15 @@ Cases
    against the same metrics computed from full RK4 trajectories on a sample.
 4. Pipeline: ``make figures`` from a clean build folder against papermill
    running the same notebooks with every code cell after the imports removed.
+   Printed with it: each notebook's summed cell time in both runs and its
+   slowest cells (papermill records every cell's duration), which is what
+   remains of the pipeline's time once start-up and imports are paid.
 5. Explorer (if `backpack.explorer` exists): one ``update`` plus a redraw.
+6. First run: a fresh copy of the repository's files (what a clone has), then
+   ``make figures`` in it: building the environment from nothing but
+   ``python3`` and running every notebook, timed as a whole and in its two
+   parts, once with empty pip and uv caches and once with the caches that
+   run filled (target: at most 60 s with a warm cache on 2 cores).
 
 Timings are medians of repeated runs after a warm-up run; peak memory is
 measured with `tracemalloc` (numpy reports its array buffers to it) in a
@@ -423,7 +431,83 @@ def pipeline_case(rows, repeats):
     rows.append(Row(name, fmt_time(tm), fmt_time(tb), f"{r:.2f}x", "<= 1.5x", "yes" if r <= 1.5 else "NO", "-",
                     [f"{len(notebooks)} notebooks: " + ", ".join(f"{k} (-{v} cells)" for k, v in removed.items()),
                      f"median of {repeats} interleaved runs after a warm-up (one bare notebook); wall time; "
-                     f"both sides run {os.cpu_count() or 1} notebooks at a time"]))
+                     f"both sides run {os.cpu_count() or 1} notebooks at a time",
+                     *cell_time_notes(notebooks, ROOT / "build" / "executed", bench / "executed")]))
+
+
+def cell_times(executed: Path):
+    """Per-cell durations (s) papermill recorded in an executed notebook, with each cell's first line."""
+    nb = json.loads(executed.read_text())
+    out = []
+    for cell in nb["cells"]:
+        duration = cell.get("metadata", {}).get("papermill", {}).get("duration")
+        if cell["cell_type"] == "code" and duration is not None:
+            first = "".join(cell["source"]).strip().splitlines()[0] if cell["source"] else ""
+            out.append((float(duration), first))
+    return out
+
+
+def cell_time_notes(notebooks, made: Path, bare: Path, slowest=2):
+    """What each notebook's cells cost in the last make figures and bare runs, and its slowest cells."""
+    notes = ["per notebook: cell time in make figures / in the bare run (start-up and imports); slowest cells"]
+    for nb in notebooks:
+        if not (made / nb.name).exists() or not (bare / nb.name).exists():
+            continue
+        full, base = cell_times(made / nb.name), cell_times(bare / nb.name)
+        top = sorted(full, reverse=True)[:slowest]
+        notes.append(f"    {nb.stem}: {sum(d for d, _ in full):.1f} s / {sum(d for d, _ in base):.1f} s; "
+                     + "; ".join(f"{d:.1f} s `{line[:48]}`" for d, line in top))
+    return notes
+
+
+# -- case 6: the first run -----------------------------------------------------------------
+def fresh_copy(dst: Path):
+    """The repository's files as a clone has them (tracked and new files, uncommitted edits included)."""
+    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
+                            capture_output=True, check=True).stdout.decode().split("\0")
+    shutil.rmtree(dst, ignore_errors=True)
+    for rel in filter(None, listed):
+        src = ROOT / rel
+        if src.is_file():
+            (dst / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dst / rel)
+
+
+def first_run_case(rows):
+    name = "6  first run: fresh copy -> make figures"
+    bench = ROOT / "build" / "bench-first"
+    caches = bench / "caches"
+    shutil.rmtree(caches, ignore_errors=True)
+    # only the caches are redirected (pip's and uv's); the machine's package index settings stay
+    cache_env = {"PIP_CACHE_DIR": str(caches / "pip"), "UV_CACHE_DIR": str(caches / "uv")}
+    results = {}
+    for label in ("empty cache", "warm cache"):
+        clone = bench / "clone"
+        fresh_copy(clone)
+        for figure in (clone / "figures").iterdir():  # so that every figure must be written anew
+            figure.unlink()
+        env = {**os.environ, **MAKE_ENV, **cache_env}
+        env.pop("VIRTUAL_ENV", None)
+        t0 = time.perf_counter()
+        parts = []
+        for target in ("env", "figures"):
+            proc = subprocess.run(["make", "--no-print-directory", target], cwd=clone, env=env,
+                                  capture_output=True, text=True)
+            parts.append(time.perf_counter() - t0 - sum(parts))
+            if proc.returncode != 0:
+                rows.append(Row(f"{name} ({label})", "-", "-", "-", "<= 60 s", "NO", "-",
+                                [f"make {target} failed: {proc.stderr.strip().splitlines()[-1:] or proc.stdout[-300:]}"]))
+                return
+        results[label] = parts
+        missing = [p.name for p in (ROOT / "figures").iterdir() if not (clone / "figures" / p.name).exists()]
+        require(not missing, f"first run: make figures in a fresh copy did not write {missing[:5]}")
+    shutil.rmtree(bench / "clone", ignore_errors=True)
+    for label, (t_env, t_fig) in results.items():
+        total = t_env + t_fig
+        met = "yes" if total <= 60 else "NO"
+        rows.append(Row(f"{name} ({label})", fmt_time(total), "-", "-", "<= 60 s", met, "-",
+                        [f"{label}: environment {t_env:.1f} s (pip installs uv, uv the pins), "
+                         f"notebooks {t_fig:.1f} s (make figures, {os.cpu_count() or 1} at a time)"]))
 
 
 # -- case 5: the explorer -----------------------------------------------------------------
@@ -477,7 +561,8 @@ def print_table(rows, header):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--skip-pipeline", action="store_true", help="leave out case 4 (it runs every notebook)")
+    ap.add_argument("--skip-pipeline", action="store_true",
+                    help="leave out cases 4 and 6 (they run every notebook; 6 builds two environments)")
     ap.add_argument("--pipeline-repeats", type=int, default=2)
     ap.add_argument("--scipy-sample", type=int, default=4, help="designs per diagonal timed with solve_ivp")
     ap.add_argument("--metrics-sample", type=int, default=256)
@@ -489,11 +574,12 @@ def main(argv=None):
     cases = [("1  trajectory sweep", lambda: trajectory_cases(rows, args.scipy_sample)),
              ("3  metrics sweep", lambda: metrics_case(rows, args.metrics_sample, groups=8)),
              ("4  pipeline", lambda: pipeline_case(rows, args.pipeline_repeats)),
-             ("5  explorer", lambda: explorer_case(rows))]
+             ("5  explorer", lambda: explorer_case(rows)),
+             ("6  first run", lambda: first_run_case(rows))]
     try:
         for label, case in cases:
-            if label.startswith("4") and args.skip_pipeline:
-                rows.append(Row("4  pipeline: make figures vs bare papermill", "-", "-", "-", "<= 1.5x", "skipped", "-"))
+            if label[0] in "46" and args.skip_pipeline:
+                rows.append(Row(label, "-", "-", "-", "<= 1.5x" if label[0] == "4" else "<= 60 s", "skipped", "-"))
                 continue
             try:
                 case()
