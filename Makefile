@@ -51,7 +51,8 @@ $(STAMP): environment.txt pyproject.toml
 # build/figures/<name>/; only a run that succeeds copies them into figures/, so a
 # failing run leaves the previous figures in place. A notebook reruns when it, the
 # package or PARAMS changed; the notebooks run in parallel, one per core.
-JOBS ?= $(shell nproc 2>/dev/null || echo 1)
+# (nproc reads OMP_NUM_THREADS, which this Makefile sets to 1 for BLAS: count the cores without it)
+JOBS ?= $(shell env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT nproc 2>/dev/null || echo 1)
 PARAMS_STAMP := $(BUILD)/.params
 
 figures: $(STAMP)

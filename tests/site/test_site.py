@@ -146,6 +146,7 @@ def test_site_works_offline(site, server, browser, how, request):
     try:
         page.goto(base + "index.html")
         index = page.evaluate(INSPECT)
+        page.screenshot(path=str(SHOTS / f"{how}-index.png"), full_page=True)
         pages = sorted({unquote(h) for h in index["links"] if h.endswith(".html") and "/" not in h})
         expected = sorted(p.name for p in site.glob("[0-9]*.html"))
         assert pages == expected, f"the index links {pages}, the site has {expected}"
