@@ -34,7 +34,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = ROOT / "build" / "binder"
 BINDER = ROOT / ".binder"
-#: the version Binder's docs and the README were checked with; a new release may change the Dockerfile
+#: the release these checks were written against; a new one may change the Dockerfile it prints
 REPO2DOCKER = "jupyter-repo2docker==2026.4.0"
 PIP = ["-m", "pip", "--disable-pip-version-check", "--quiet"]
 PIN = re.compile(r"^([A-Za-z0-9][A-Za-z0-9._-]*)==([A-Za-z0-9.+!_-]+)$")
