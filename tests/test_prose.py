@@ -100,6 +100,13 @@ CASES = {
         "suspended_zeta": (0.12, ZETA),
         "settle": (4.0, SECONDS),
     },
+    "08_identification": {
+        "m": (4.2, MASS),
+        "k_true": (1100.0, [SYMBOL + r"k\s*=\s*{v}", r"{v}\s*N/m"]),
+        "zeta_true": (0.25, ZETA),
+        "snr_db": (25.0, [r"{v}\s*dB"]),
+        "mc_seeds": (12, [r"{v}\s*(?:noise\s*)?seeds", r"{v}\s*runs"]),
+    },
 }
 
 
