@@ -18,7 +18,7 @@ from pathlib import Path
 import matplotlib as mpl
 import numpy as np
 
-from .resolution import column_text
+from .resolution import column_text, quantize
 
 MM = 1 / 25.4
 #: figure widths in inches: one journal column and the full page width
@@ -120,6 +120,7 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = [out / f"{name}.png", out / f"{name}.pdf"]
+    at_data_resolution(fig)
     fig.savefig(written[0], dpi=_PNG_DPI, metadata=_PNG_METADATA)
     fig.savefig(written[1], metadata=_PDF_METADATA)
     _display_saved_png(fig, written[0])
@@ -130,6 +131,39 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
 
 
 _PNG_DPI = 200
+
+
+def at_data_resolution(fig) -> None:
+    """Round the data of every line, marker set, filled area and mesh of `fig` as its CSV is rounded.
+
+    A figure's files must not depend on round-off, which differs from one
+    CPU's kernels to the next; a PDF writes coordinates to 1e-6 pt, fine
+    enough to show it. Each coordinate array is replaced by
+    `backpack.resolution.quantize` of it: 7 significant digits of its scale,
+    a change far below what the eye or a pixel resolves. `save_figure` calls
+    this before writing.
+    """
+    from matplotlib.collections import PathCollection, PolyCollection, QuadMesh
+
+    def columns(xy):
+        xy = np.asarray(xy, float)
+        return np.column_stack([quantize(xy[:, j]) for j in range(xy.shape[1])]) if xy.ndim == 2 and xy.size else xy
+
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            x, y = line.get_xdata(orig=True), line.get_ydata(orig=True)
+            if all(np.asarray(v).dtype.kind in "fiu" for v in (x, y)):
+                line.set_data(quantize(x), quantize(y))
+        for coll in ax.collections:
+            if isinstance(coll, QuadMesh):
+                values = coll.get_array()
+                if values is not None and values.dtype.kind == "f":
+                    values = np.ma.asarray(values)
+                    coll.set_array(np.ma.array(quantize(values.filled(np.nan)), mask=np.ma.getmaskarray(values)))
+            elif isinstance(coll, PolyCollection):
+                coll.set_verts([columns(path.vertices) for path in coll.get_paths()])
+            elif isinstance(coll, PathCollection) and len(coll.get_offsets()):
+                coll.set_offsets(columns(coll.get_offsets()))
 
 
 def _display_saved_png(fig, png: Path) -> None:

@@ -72,11 +72,46 @@ def column_text(values, digits: int = CSV_DIGITS) -> list[str]:
         return ["0" if x == 0.0 else str(x) for x in col.tolist()]
     if log_scale(col):
         return [f"{x:.{digits}g}" for x in col.tolist()]
-    decimals = digits - 1 - int(np.floor(np.log10(scale)))
-    rounded = np.round(col, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
-    places = max(decimals, 0)
+    places = max(_decimals(scale, digits), 0)
     return ["0" if x == 0.0 else (f"{x:.{places}f}" if np.isfinite(x) else str(x))
-            for x in rounded.tolist()]
+            for x in quantize(col, digits).tolist()]
+
+
+def quantize(values, digits: int = CSV_DIGITS) -> np.ndarray:
+    """`values` rounded to the resolution at which `column_text` writes them.
+
+    A figure drawn from these numbers shows exactly what its CSV holds, and
+    its PNG and PDF then no longer depend on round-off either: a vector PDF
+    writes coordinates to a millionth of a point, fine enough to show the
+    last bits of a float.
+
+    Parameters
+    ----------
+    values : array_like of float
+    digits : int
+        Significant digits relative to the values' scale, as in `column_text`.
+
+    Returns
+    -------
+    ndarray of float, the shape of `values`
+
+    Examples
+    --------
+    >>> quantize([0.0, 1e-17, -0.5, 1.0 / 3.0]).tolist()
+    [0.0, 0.0, -0.5, 0.3333333]
+    """
+    col = np.asarray(values, float)
+    scale = column_scale(col)
+    if scale == 0.0:
+        return col.copy()
+    if log_scale(col):
+        return significant(col, digits)
+    return np.round(col, _decimals(scale, digits)) + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
+def _decimals(scale: float, digits: int) -> int:
+    """Decimal places that keep `digits` significant digits of `scale`."""
+    return digits - 1 - int(np.floor(np.log10(scale)))
 
 
 def column_scale(values) -> float:

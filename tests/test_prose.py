@@ -105,6 +105,7 @@ CASES = {
         "k_true": (1100.0, [SYMBOL + r"k\s*=\s*{v}", r"{v}\s*N/m"]),
         "zeta_true": (0.25, ZETA),
         "snr_db": (25.0, [r"{v}\s*dB"]),
+        "snr_levels": ([25.0, 12.0], [r"{v}\s*dB"]),
         "mc_seeds": (12, [r"{v}\s*(?:noise\s*)?seeds", r"{v}\s*runs"]),
     },
 }
