@@ -122,7 +122,8 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
     written = [out / f"{name}.png", out / f"{name}.pdf"]
     at_data_resolution(fig)
     fig.savefig(written[0], dpi=_PNG_DPI, metadata=_PNG_METADATA)
-    fig.savefig(written[1], metadata=_PDF_METADATA)
+    with _pdf_numbers_to(_PDF_DECIMALS):
+        fig.savefig(written[1], metadata=_PDF_METADATA)
     _display_saved_png(fig, written[0])
     if data is not None:
         written.append(out / f"{name}.csv")
@@ -131,6 +132,35 @@ def save_figure(fig, name: str, output_dir, data: dict | None = None) -> list[Pa
 
 
 _PNG_DPI = 200
+#: decimals of a point (1/72 in) kept in a PDF: a millionth of a point is far below any
+#: printer's resolution, and far above the round-off of a tick label's computed position
+_PDF_DECIMALS = 6
+
+
+@contextlib.contextmanager
+def _pdf_numbers_to(decimals: int):
+    """Inside the block, matplotlib's PDF writer rounds every real number to `decimals` places.
+
+    It writes positions with 10 decimals of a point (``pdfRepr``), where the
+    round-off of a transform (a tick label's position goes through a few
+    matrix products) shows and differs from one CPU's BLAS kernels to the
+    next. The pinned matplotlib's writer is wrapped, not copied, and restored
+    on leaving the block.
+    """
+    from matplotlib.backends import backend_pdf
+
+    original = backend_pdf.pdfRepr
+
+    def rounded(obj):
+        if isinstance(obj, (float, np.floating)) and np.isfinite(obj):
+            obj = round(float(obj), decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
+        return original(obj)
+
+    backend_pdf.pdfRepr = rounded
+    try:
+        yield
+    finally:
+        backend_pdf.pdfRepr = original
 
 
 def at_data_resolution(fig) -> None:
