@@ -113,7 +113,7 @@ ifeq ($(NOTEBOOKS),)
 	@echo "no notebooks yet: no notebook checks"
 else
 	@set -e; for assign in "" "$$($(NUMENV) alternative)"; do \
-	  echo "== numerical environment: $${assign:-this machine's own}: $$(env $$assign $(NUMENV) describe)"; \
+	  echo "== numerical environment: $${assign:-defaults}: $$(env $$assign $(NUMENV) describe)"; \
 	  rm -rf $(BUILD)/figures; mkdir -p $(BUILD)/figures; \
 	  (cd notebooks && env $$assign ../$(BIN)/python -m pytest -q -p no:cacheprovider --nbval \
 	    --nbval-sanitize-with ../tests/sanitize.cfg $(notdir $(NOTEBOOKS))); \
