@@ -13,8 +13,11 @@ CPU on this one:
   for AVX2, ``Sandybridge`` for AVX).
 
 ``python tests/numerical_environments.py alternative`` prints the assignments of
-an environment one CPU generation below this machine's (every numpy target above
-the next-lower one disabled, OpenBLAS on the matching older kernels);
+an environment one CPU generation below this machine's: every numpy target above
+the next-lower one disabled, and OpenBLAS on that generation's kernels, but never
+below Haswell (AVX2 with FMA), the oldest family for which the compendium
+promises identical files (see the README: under the AVX-only Sandybridge kernels
+a PNG can differ by a few pixels);
 ``python tests/numerical_environments.py describe`` prints what the current
 process runs on.
 """
@@ -26,7 +29,8 @@ import os
 import sys
 
 #: numpy dispatch groups from newest to oldest, with the OpenBLAS kernel of that generation
-GENERATIONS = (("X86_V4", "SkylakeX"), ("X86_V3", "Haswell"), ("X86_V2", "Sandybridge"))
+#: (Haswell stands for X86_V2 too: it is the oldest kernel family the promise covers)
+GENERATIONS = (("X86_V4", "SkylakeX"), ("X86_V3", "Haswell"), ("X86_V2", "Haswell"))
 
 
 def _numpy_features():
@@ -61,7 +65,7 @@ def describe() -> str:
 
 
 def alternative() -> str:
-    """Assignments for an environment one CPU generation below this machine's."""
+    """Assignments for an environment one CPU generation below this machine's (OpenBLAS from Haswell up)."""
     dispatch, enabled = _numpy_features()
     # what an outer environment already disabled is still this CPU's
     enabled |= set(os.environ.get("NPY_DISABLE_CPU_FEATURES", "").replace(",", " ").split())
