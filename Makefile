@@ -160,7 +160,7 @@ binder-test: $(STAMP)
 # the committed notebooks (not re-executed), an index from the README's table, the figures and a
 # bundled MathJax in build/html/; site-test opens it in headless Chromium with non-local requests blocked
 html: $(STAMP)
-	$(BIN)/python -m backpack.site $(BUILD)/html
+	$(BIN)/python tests/tools/render_site.py $(BUILD)/html
 
 site-test: html
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/site

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import http.server
+import sys
 import importlib.util
 import re
 import threading
@@ -72,7 +73,8 @@ def _markdown_has_math(page: Path) -> bool:
 @pytest.fixture(scope="module")
 def site() -> Path:
     if not (SITE / "index.html").exists():
-        from backpack.site import build
+        sys.path.insert(0, str(ROOT / "tests" / "tools"))
+        from render_site import build
 
         build(SITE)
     SHOTS.mkdir(parents=True, exist_ok=True)

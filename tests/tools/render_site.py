@@ -1,6 +1,6 @@
 """The compendium as a static web site that works offline (``make html``).
 
-``python -m backpack.site OUT`` renders the committed notebooks, as they are
+``python tests/tools/render_site.py OUT`` renders the committed notebooks, as they are
 (nothing is executed), into ``OUT``: ``index.html`` lists each notebook with
 the question it answers and the figures it writes, taken from the README's
 table of notebooks, and links to one page per notebook and to the figure
@@ -20,7 +20,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: MathJax 2's configuration shipped by jupyter-server-mathjax (it has no CommonHTML output, and of the
 #: web fonts only STIX, which the template selects)
 MATHJAX_CONFIG = "TeX-AMS-MML_HTMLorMML-full,Safe"
@@ -218,7 +218,7 @@ def build(out, root=ROOT) -> list[Path]:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 1:
-        print("usage: python -m backpack.site OUT", file=sys.stderr)
+        print("usage: python tests/tools/render_site.py OUT", file=sys.stderr)
         return 2
     for page in build(argv[0]):
         print("wrote", page)
