@@ -286,10 +286,10 @@ def test_slider_ranges_offer_only_valid_runs():
 
 
 def test_the_papers_star_is_drawn_over_the_current_design(explorer):
-    # at the start the two coincide: the star comes after the ring, and the ring is hollow
+    # at the start the two coincide: the star comes after the disc, and is the smaller of the two
     order = list(explorer._animated())
     assert order.index(explorer.map_paper) > order.index(explorer.map_marker)
-    assert explorer.map_marker.get_markerfacecolor() == "none"
+    assert explorer.map_paper.get_markersize() < explorer.map_marker.get_markersize()
     k_star, c_star = explorer.map_paper.get_data()  # the map's axes are (k, c)
     assert (c_star[0], k_star[0]) == paper.RECOMMENDED
 

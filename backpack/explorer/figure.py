@@ -147,9 +147,9 @@ class Explorer:
         self.map_resonances = [ax.axvline(np.nan, color="white", lw=0.7, ls=":",
                                           label="resonance $k = n^2 m$" if i == 0 else None)
                                for i, _ in enumerate(MAP_RESONANCES)]
-        # the current design is a ring and the paper's star is drawn after it (both animated),
-        # so that the star stays visible when the two coincide, as they do at the start
-        self.map_marker, = ax.plot([], [], marker="o", ms=9, mfc="none", mec="white", mew=1.4, ls="none",
+        # the paper's star is drawn after the current design's disc (both animated), so that it
+        # stays visible on the disc when the two coincide, as they do at the start
+        self.map_marker, = ax.plot([], [], marker="o", ms=9, mfc="white", mec="black", mew=1.2, ls="none",
                                    label="current design")
         c_paper, k_paper = paper.RECOMMENDED
         self.map_paper, = ax.plot(k_paper, c_paper, marker="*", ms=8, color=PALETTE[4], mec="black", mew=0.5,
