@@ -18,6 +18,8 @@ from pathlib import Path
 import papermill as pm
 import pytest
 
+from test_paper_parameters import parameters
+
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 #: notebook -> parameter -> (value for the run, patterns in which its default must not appear);
@@ -167,15 +169,6 @@ def surviving_defaults(text: str, defaults: dict, cases: dict) -> list[str]:
     return hits
 
 
-def parameter_defaults(notebook: dict) -> dict:
-    """The `parameters` cell's values, as papermill reads them (literals only)."""
-    import ast
-
-    cell = next(c for c in notebook["cells"] if "parameters" in c["metadata"].get("tags", []))
-    tree = ast.parse("".join(cell["source"]))
-    return {node.target.id: ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.AnnAssign)}
-
-
 def test_number_pattern_matches_a_number_not_its_neighbours():
     assert re.search(number_pattern(2.0), "c = 2.00 N s/m")
     assert not re.search(number_pattern(2.0), "k = 20") and not re.search(number_pattern(2.0), "1.2")
@@ -185,7 +178,7 @@ def test_number_pattern_matches_a_number_not_its_neighbours():
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_no_default_value_survives_in_the_text(name, tmp_path):
     source = NOTEBOOKS / f"{name}.ipynb"
-    defaults = parameter_defaults(json.loads(source.read_text()))
+    defaults = parameters(source)
     cases = CASES[name]
     for parameter, (value, _) in cases.items():
         assert value != defaults[parameter], f"{parameter}: the run must move it off its default"
