@@ -24,12 +24,12 @@ PACKAGE   := $(wildcard backpack/*.py backpack/*/*.py)
 
 help:
 	@echo "make figures    rebuild every figure in figures/ (runs the notebooks headless)"
-	@echo "make test       unit tests, notebook output checks (nbval), parameterised runs"
+	@echo "make test       unit tests; nbval and the figure test under two numerical environments"
 	@echo "make browser-test  the explorer notebook in JupyterLab, in headless Chromium"
 	@echo "make binder-test   the Binder (repo2docker) build: its Dockerfile and its install step"
 	@echo "make html       the committed notebooks as a static site in build/html/ (works offline)"
 	@echo "make site-test  that site in headless Chromium with the network blocked"
-	@echo "make bench      time the fast paths against their comparisons"
+	@echo "make bench      time the fast paths, and the identification against ground truth"
 	@echo "make notebooks  re-execute the committed notebooks in place (refresh their outputs)"
 	@echo "make lab        open JupyterLab on notebooks/"
 	@echo "make data       download and verify the measured trunk recording (once; then offline)"
