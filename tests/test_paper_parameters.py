@@ -6,11 +6,15 @@ it) and compares them with the one place they are defined.
 """
 import ast
 import json
+import sys
 from pathlib import Path
 
 import pytest
 
 from backpack import DEFAULT_HARMONICS, paper
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "tools"))
+import run_notebook  # noqa: E402  (a pipeline tool, not a package)
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("[0-9]*.ipynb"))
 
@@ -40,11 +44,8 @@ OWN_CHOICES = {
 
 
 def parameters(notebook):
-    """name -> default value of the notebook's cell tagged `parameters`."""
-    cells = [c for c in json.loads(notebook.read_text())["cells"] if "parameters" in c["metadata"].get("tags", [])]
-    assert len(cells) == 1, f"{notebook.name} must have exactly one cell tagged `parameters`"
-    tree = ast.parse("".join(cells[0]["source"]))
-    return {node.target.id: ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.AnnAssign)}
+    """name -> default value of the notebook's cell tagged `parameters` (the runner's reader, evaluated)."""
+    return {name: ast.literal_eval(text) for name, text in run_notebook.declared_parameters(notebook).items()}
 
 
 @pytest.mark.parametrize("notebook", NOTEBOOKS, ids=lambda p: p.stem)
