@@ -30,7 +30,7 @@ from .core.solvers import METHODS
 from .core.solvers.rk4 import ResolutionWarning
 from .core.system import LinearSystem
 from .core.trunk import HarmonicTrunk, SampledTrunk, step_frequency, walking_speed
-from .core.units import G, PER_MM, paper_to_si
+from .core.units import G, PER_MM
 from .inputs.trunk_csv import read_trunk_csv, write_trunk_csv
 
 #: public name -> the module that defines it, loaded on first use
@@ -42,6 +42,7 @@ _LAZY = {
     "WalkingBout": "inputs.accelerometer", "detect_bouts": "inputs.accelerometer",
     "estimate_step_frequency": "inputs.accelerometer", "read_accelerometer_csv": "inputs.accelerometer",
     "gaitpy_demo_path": "inputs.datasets", "walking_bouts": "inputs.datasets",
+    "paper_to_si": "paper.numbers",
 }
 
 #: modules offered as attributes of the package under their short names, loaded on first use
@@ -56,7 +57,7 @@ _SUBMODULES = {
 __all__ = [
     "BaseResponse", "CubicSuspension", "DEFAULT_HARMONICS", "G", "HarmonicTrunk", "LinearSystem", "METHODS",
     "PAPER_FORCE", "PER_MM", "ResolutionWarning", "Response", "SampledTrunk", "SquareWave", "Suspension",
-    "interface_force_gain", "pack_acceleration", "paper_to_si", "peak_transmissibility_frequency",
+    "interface_force_gain", "pack_acceleration", "peak_transmissibility_frequency",
     "read_trunk_csv", "relative_displacement_gain", "simulate", "simulate_base", "step_frequency", "time_grid",
     "transmissibility", "walking_speed", "write_trunk_csv",
 ] + sorted(_LAZY)

@@ -93,8 +93,8 @@ def positive_int(name: str, value) -> int:
     return int(value)
 
 
-def time_grid(t, *, evenly_spaced: bool = False, name: str = "t") -> np.ndarray:
-    """Check a time grid: 1-D, at least two points, finite, strictly increasing.
+def times(t, *, evenly_spaced: bool = False, name: str = "t") -> np.ndarray:
+    """Check times: 1-D, at least two points, finite, strictly increasing (`backpack.time_grid` builds such a grid).
 
     With ``evenly_spaced=True`` the spacing must also be constant (to a few
     rounding errors of the largest time), as a fixed-step method needs.
@@ -201,3 +201,9 @@ def samples(name, value):
         raise ValueError(f"`{name}` must be finite, got {arr[bad[0]].item()!r} at sample {int(bad[0])} "
                          f"({bad.size} non-finite samples in all): fill or cut the gap first")
     return arr
+
+
+def __getattr__(name):
+    from . import compat
+
+    return compat.renamed_function(__name__, name)

@@ -19,14 +19,28 @@ import numpy as np
 from scipy import signal
 
 from .. import _validation as check
-# the package's public names only (its modules are being reorganised); this module is imported last
+from .. import compat
 from ..core.model import Suspension
 from ..core.simulate import simulate_base
 from ..core.trunk import SampledTrunk
 
 
-def fine_grid(trunk: SampledTrunk, fs: float, substeps: int = 16) -> np.ndarray:
-    """Times covering `trunk` with step ``1 / (fs * substeps)``, s (shape (n_fine,)).
+def _sample_rate(function: str, trunk, fs) -> float:
+    """The trunk's own sample rate, Hz; a former `fs` argument warns and must agree with it."""
+    if (getattr(trunk, "span", None) is None or not callable(getattr(trunk, "acceleration", None))
+            or getattr(trunk, "sample_rate", None) is None):
+        raise TypeError(f"`trunk` must be a sampled trunk signal with a finite span and a `sample_rate` "
+                        f"(a SampledTrunk), got {trunk!r}")
+    rate = float(trunk.sample_rate)
+    if fs is not None:
+        compat.removed_argument(function, "fs", float(check.positive("fs", fs)), rate)
+    return rate
+
+
+def fine_grid(trunk: SampledTrunk, substeps: int = 16, *, fs: float | None = None) -> np.ndarray:
+    """Times covering `trunk` with step ``1 / (trunk.sample_rate * substeps)``, s (shape (n_fine,)).
+
+    `fs` is the former way to pass the rate the trunk knows (deprecated).
 
     Examples
     --------
@@ -34,39 +48,46 @@ def fine_grid(trunk: SampledTrunk, fs: float, substeps: int = 16) -> np.ndarray:
     >>> from backpack.core.trunk import SampledTrunk
     >>> from backpack.analysis.measured import fine_grid
     >>> trunk = SampledTrunk(np.arange(11) / 50.0, np.zeros(11), kind="acceleration")
-    >>> fine_grid(trunk, 50.0, 4).size
+    >>> fine_grid(trunk, 4).size
     41
     """
-    if getattr(trunk, "span", None) is None or not callable(getattr(trunk, "acceleration", None)):
-        raise TypeError(f"`trunk` must be a trunk signal with a finite span (a SampledTrunk), got {trunk!r}")
-    fs = float(check.positive("fs", fs))
+    fs = _sample_rate("fine_grid", trunk, fs)
     substeps = check.positive_int("substeps", substeps)
     lo, hi = trunk.span
     n = int(round((hi - lo) * fs * substeps))
     return lo + np.arange(n + 1) / (fs * substeps)
 
 
-def spectral_leakage(trunk: SampledTrunk, fs: float, oversample: int = 8) -> float:
-    """Fraction of the interpolated acceleration's power above the Nyquist frequency fs / 2.
+def spectral_leakage(trunk: SampledTrunk, oversample: int = 8, *, fs: float | None = None) -> float:
+    """Fraction of the interpolated acceleration's power above the Nyquist frequency, half `trunk.sample_rate`.
 
     The spline through `trunk`'s samples is evaluated `oversample` times
     more finely and its periodogram (Hann window, mean removed) is split at
     fs / 2: a faithful interpolant of a band-limited record puts (almost)
     nothing above it, while an interpolant with kinks at the samples would.
 
+    Parameters
+    ----------
+    trunk : SampledTrunk
+        The record, at its own `sample_rate`.
+    oversample : int
+        How many times more finely than the samples the spline is evaluated.
+    fs : float, optional
+        The former way to pass the rate the trunk knows (deprecated).
+
     Examples
     --------
-    >>> import numpy as np
-    >>> from backpack.core.trunk import SampledTrunk
     >>> from backpack.analysis.measured import spectral_leakage
+    >>> import numpy as np
+    >>> from backpack import SampledTrunk
     >>> ts = np.arange(500) / 50.0
     >>> trunk = SampledTrunk(ts, np.sin(2 * np.pi * 1.6 * ts), kind="acceleration")
-    >>> bool(spectral_leakage(trunk, 50.0) < 1e-6)
+    >>> bool(spectral_leakage(trunk) < 1e-6)
     True
     """
-    fs = float(check.positive("fs", fs))
+    fs = _sample_rate("spectral_leakage", trunk, fs)
     oversample = check.positive_int("oversample", oversample)
-    t = fine_grid(trunk, fs, oversample)
+    t = fine_grid(trunk, oversample)
     f, p = signal.periodogram(trunk.acceleration(t), fs=fs * oversample, window="hann", detrend="constant")
     return float(p[f > fs / 2].sum() / p.sum())
 
@@ -108,8 +129,8 @@ def summarise(response, settle: float = 5.0) -> ResponseSummary:
                            force_peak=f[0], force_rms=f[1])
 
 
-def response_map(m: float, c, k, trunk: SampledTrunk, fs: float, substeps: int = 16,
-                 settle: float = 5.0) -> ResponseSummary:
+def response_map(m: float, c, k, trunk: SampledTrunk, substeps: int = 16, settle: float = 5.0, *,
+                 fs: float | None = None) -> ResponseSummary:
     """`summarise` over a grid of designs, shape ``(len(c), len(k))``, driven by `trunk` (RK4).
 
     Parameters
@@ -119,17 +140,18 @@ def response_map(m: float, c, k, trunk: SampledTrunk, fs: float, substeps: int =
     c, k : array_like, shape (nc,) and (nk,)
         Damping (N s/m) and stiffness (N/m) values.
     trunk : SampledTrunk
-        Acceleration samples of the trunk.
-    fs : float
-        Their sampling frequency, Hz.
+        Acceleration samples of the trunk (at its own `sample_rate`).
     substeps, settle
         As in `fine_grid` and `summarise`.
+    fs : float, optional
+        The former way to pass the rate the trunk knows (deprecated).
     """
+    _sample_rate("response_map", trunk, fs)
     c = check.positive("c", c)
     k = check.positive("k", k)
     if c.ndim != 1 or k.ndim != 1:
         raise ValueError(f"`c` and `k` must be 1-D, got shapes {c.shape} and {k.shape}")
-    t = fine_grid(trunk, fs, substeps)
+    t = fine_grid(trunk, substeps)
     rows = []
     # one damping value at a time keeps memory at a row of trajectories
     for cj in c:

@@ -12,8 +12,10 @@ square wave unless a `SquareWave` series is given:
   z(t + pi) = -z(t), Phi being the half-period transition matrix and
   z_s = (A / k, 0) the static deflection under the constant force.
 * `transient` -- u - u_ss of a simulated `Response`.
-* `settling_time` -- measured from a signal; `Suspension.settling_time` is
-  its closed-form counterpart.
+* `measured_settling_time` -- measured from a signal;
+  `Suspension.envelope_settling_time` is the closed form of the free
+  response's envelope, `transient_settling_time` the closed form of a run's
+  own transient.
 * `steady_state_peaks` -- peak |u|, |u'|, |u''| and |k u + c u'| over a
   period. For the exact square wave the peaks are exact: on each half period
   every one of these quantities is a constant plus a free response, whose
@@ -29,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 from ..core import closed_form
 from ..core.forcing import SquareWave
 from ..core.model import Suspension
@@ -61,8 +64,8 @@ def periodic_start(suspension: Suspension, force: SquareWave = EXACT_WAVE):
     u0, v0 : ndarray, shape `suspension.shape`
     """
     _check_design(suspension, force)
-    sigma, q, w2 = suspension.rates()
-    static = force.amplitude / suspension.coefficients()[2]
+    sigma, q, w2 = suspension.rates
+    static = force.amplitude / suspension.parameters()[2]
     return closed_form.square_wave_periodic_start(sigma, q, w2, static, force.half_period)
 
 
@@ -86,10 +89,10 @@ def steady_state(suspension: Suspension, t, force: SquareWave = EXACT_WAVE):
     t = check.finite("t", t)
     if t.ndim != 1:
         raise ValueError(f"`t` must be 1-D, got an array of shape {t.shape}")
-    m, c, k = suspension.coefficients()
+    m, c, k = suspension.parameters()
     sigma, q, w2 = closed_form.rates(m, c, k)
     if not force.is_exact:
-        amplitude = force.coefficients / m[..., None]
+        amplitude = force.harmonic_amplitudes / m[..., None]
         return closed_form.sinusoid_response(sigma, w2, amplitude, force.harmonic_numbers, 0.0, t)
     u0, v0 = periodic_start(suspension, force)
     sign, tau = force.sign(t)
@@ -105,7 +108,7 @@ def transient(response: Response):
         raise TypeError(f"`response` must be a backpack.Response, got {type(response).__name__}")
     susp = response.suspension
     if susp.shape != response.shape:
-        susp = Suspension(*susp.coefficients(response.shape))
+        susp = Suspension(*susp.parameters(response.shape))
     u_ss, v_ss = steady_state(susp, response.t, response.force)
     return response.u - u_ss, response.v - v_ss
 
@@ -118,7 +121,7 @@ def transient_envelope(response: Response):
     with R from the transient's displacement and velocity at t0.
     """
     u_tr, v_tr = transient(response)
-    sigma, q, _ = response.suspension.rates(response.shape)
+    sigma, q, _ = (np.broadcast_to(x, response.shape) for x in response.suspension.rates)
     wd = np.sqrt(np.maximum(-q, 0.0))
     if np.any(wd <= 0):
         raise ValueError("`response` must be of underdamped designs: only they oscillate inside an envelope")
@@ -132,7 +135,7 @@ def oscillation_period(t, x):
 
     Returns ``inf`` for a signal with fewer than two upward crossings.
     """
-    t = check.time_grid(t)
+    t = check.times(t)
     x = check.finite("x", x)
     flat = x.reshape(-1, x.shape[-1])
     out = np.empty(flat.shape[0])
@@ -146,7 +149,7 @@ def oscillation_period(t, x):
     return check.scalar_or_array(out.reshape(x.shape[:-1]))
 
 
-def settling_time(t, x, tol: float = 0.02):
+def measured_settling_time(t, x, tol: float = 0.02):
     """First time after which ``|x|`` stays within `tol` of its size, measured from a signal.
 
     Parameters
@@ -170,10 +173,10 @@ def settling_time(t, x, tol: float = 0.02):
     The size is the largest ``|x|`` on the record (for a free response that
     starts at rest the initial displacement, for an oscillation its first
     peak). For an underdamped free response this agrees with the envelope
-    time `Suspension.settling_time` to within about one damped period.
+    time `Suspension.envelope_settling_time` to within about one damped period.
     """
     tol = check.fraction("tol", tol)
-    t = check.time_grid(t)
+    t = check.times(t)
     x = check.finite("x", x)
     if x.shape[-1:] != t.shape:
         raise ValueError(f"`x` must have time on its last axis, of length {t.size}; got shape {x.shape}")
@@ -241,7 +244,7 @@ def steady_state_peaks(suspension: Suspension, force: SquareWave = EXACT_WAVE, s
     _check_design(suspension, force)
     samples = check.positive_int("samples", samples)
     chunk = check.positive_int("chunk", chunk)
-    m, c, k = (x.ravel() for x in suspension.coefficients())
+    m, c, k = (x.ravel() for x in suspension.parameters())
     out = np.empty((4, m.size))
     for lo in range(0, m.size, chunk):
         sl = slice(lo, lo + chunk)
@@ -253,7 +256,7 @@ def steady_state_peaks(suspension: Suspension, force: SquareWave = EXACT_WAVE, s
 def _series_peaks(s: Suspension, force: SquareWave, samples: int) -> np.ndarray:
     t = np.arange(samples) * (force.period / samples)
     u, v = steady_state(s, t, force)
-    m, c, k = (x[:, None] for x in s.coefficients())
+    m, c, k = (x[:, None] for x in s.parameters())
     fint = k * u + c * v
     a = (force(t) - fint) / m
     return np.stack([np.abs(x).max(axis=-1) for x in (u, v, a, fint)])
@@ -304,14 +307,15 @@ class DesignMetrics:
 
     Attributes
     ----------
-    settling_time : float or ndarray
-        Closed-form settling time of the free response, `Suspension.settling_time`.
+    envelope_settling_time : float or ndarray
+        Closed-form settling time of the free response's envelope,
+        `Suspension.envelope_settling_time`.
     displacement, velocity, acceleration, interface_force : float or ndarray
         Peak magnitudes over a period of the steady (periodic) response, as
         `steady_state_peaks` gives them.
     """
 
-    settling_time: np.ndarray
+    envelope_settling_time: np.ndarray
     displacement: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
@@ -321,6 +325,11 @@ class DesignMetrics:
     def peaks(self) -> Peaks:
         """The four peaks as a `Peaks`."""
         return Peaks(*(getattr(self, name) for name in QUANTITIES))
+
+    @property
+    def settling_time(self):
+        """Former name of `envelope_settling_time` (deprecated)."""
+        return compat.attribute(self, "settling_time")
 
 
 def design_metrics(suspension: Suspension, force: SquareWave = EXACT_WAVE, tol: float = 0.02,
@@ -353,7 +362,7 @@ def design_metrics(suspension: Suspension, force: SquareWave = EXACT_WAVE, tol: 
 
     See Also
     --------
-    Suspension.settling_time, steady_state_peaks
+    Suspension.envelope_settling_time, steady_state_peaks
 
     Examples
     --------
@@ -361,17 +370,17 @@ def design_metrics(suspension: Suspension, force: SquareWave = EXACT_WAVE, tol: 
     >>> from backpack import Suspension
     >>> grid = Suspension(3.5, np.linspace(0.5, 4.0, 300)[:, None], np.linspace(1.0, 25.0, 200))
     >>> dm = design_metrics(grid, chunk=10000)
-    >>> dm.settling_time.shape, dm.interface_force.shape
+    >>> dm.envelope_settling_time.shape, dm.interface_force.shape
     ((300, 200), (300, 200))
     >>> one = design_metrics(Suspension(3.5, 2.0, 5.0))
-    >>> round(one.settling_time, 2)
+    >>> round(one.envelope_settling_time, 2)
     13.69
     """
     _check_design(suspension, force)
     tol = check.fraction("tol", tol)
     # both are closed forms: the settling time needs O(designs) memory, the peaks chunk themselves
     peaks = steady_state_peaks(suspension, force, chunk=chunk)
-    return DesignMetrics(suspension.settling_time(tol), *(getattr(peaks, name) for name in QUANTITIES))
+    return DesignMetrics(suspension.envelope_settling_time(tol), *(getattr(peaks, name) for name in QUANTITIES))
 
 
 def transient_settling_time(suspension: Suspension, u0, v0, force: SquareWave = EXACT_WAVE, tol: float = 0.02):
@@ -380,9 +389,9 @@ def transient_settling_time(suspension: Suspension, u0, v0, force: SquareWave = 
     The transient of a run is the free response from the difference between
     its initial state and the steady state's, (u0 - u_ss(0), v0 - v_ss(0)).
     This returns the time after which its |u| stays within `tol` of its size
-    (its largest |u| over t >= 0): the quantity `settling_time` measures on a
+    (its largest |u| over t >= 0): the quantity `measured_settling_time` measures on a
     sampled transient, here found without a time grid. Unlike the envelope
-    time `Suspension.settling_time`, it is right on both sides of critical
+    time `Suspension.envelope_settling_time`, it is right on both sides of critical
     damping, where the free response stops oscillating.
 
     Parameters
@@ -427,7 +436,7 @@ def transient_settling_time(suspension: Suspension, u0, v0, force: SquareWave = 
     u0 = check.finite("u0", u0)
     v0 = check.finite("v0", v0)
     shape = np.broadcast_shapes(suspension.shape, np.shape(u0), np.shape(v0))
-    m, c, k = (np.broadcast_to(x, shape).ravel() for x in suspension.coefficients(shape))
+    m, c, k = (np.broadcast_to(x, shape).ravel() for x in suspension.parameters(shape))
     out = np.full(m.size, np.inf)
     damped = c > 0
     if np.any(damped):
@@ -483,3 +492,7 @@ def _free_settling(sigma, q, w2, a, b, tol):
         above = x_at(mid) > band
         lo, hi = np.where(above, mid, lo), np.where(above, hi, mid)
     return np.where(size > 0, 0.5 * (lo + hi), 0.0)
+
+
+def __getattr__(name):
+    return compat.renamed_function(__name__, name)

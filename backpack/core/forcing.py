@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 
 #: Odd harmonics kept by default when the paper's series stands in for the
 #: square wave (n = 1, 3, ..., 99). The series' steady-state displacement
@@ -87,16 +88,24 @@ class SquareWave:
         return np.arange(1, 2 * self.harmonics, 2, dtype=float)
 
     @property
-    def coefficients(self) -> np.ndarray:
-        """Sine coefficients b_n = 4 A / (n pi) of the truncated series, ndarray shape (N,)."""
+    def harmonic_amplitudes(self) -> np.ndarray:
+        """The Fourier sine coefficients b_n = 4 A / (n pi) of the truncated series, ndarray shape (N,).
+
+        F = sum b_n sin(n t) over the `harmonic_numbers` n.
+        """
         n = self.harmonic_numbers
         return 4.0 * self.amplitude / (n * np.pi)
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        """Former name of `harmonic_amplitudes` (deprecated)."""
+        return compat.attribute(self, "coefficients")
 
     def __call__(self, t):
         t = np.asarray(t, dtype=float)
         if self.is_exact:
             return self.amplitude * self.sign(t)[0]
-        n, b = self.harmonic_numbers, self.coefficients
+        n, b = self.harmonic_numbers, self.harmonic_amplitudes
         if t.size * n.size <= 1 << 16:
             # few times (an adaptive solver's single evaluations): one small matrix product
             return np.sin(t[..., None] * n) @ b
@@ -127,7 +136,7 @@ class SquareWave:
     def sinusoids(self) -> tuple:
         """(omega, phase, amplitude) of the series: F = sum amplitude sin(omega t + phase)."""
         n = self.harmonic_numbers
-        return n, np.zeros_like(n), self.coefficients
+        return n, np.zeros_like(n), self.harmonic_amplitudes
 
     def pieces(self, t0: float, t1: float) -> tuple:
         """Breaks j pi from the one at or before `t0` to `t1`, and the level on each piece, shape (pieces, 1)."""

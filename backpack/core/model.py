@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 from . import closed_form
 from .system import LinearSystem, Nonlinearity
 
@@ -49,7 +50,7 @@ def freeze_fields(design, rules: dict) -> None:
     object.__setattr__(design, "_shape", shape)
 
 
-class _Coefficients:
+class _DesignGrid:
     """What every suspension shares: checked fields that broadcast, a shape, indexing."""
 
     #: field name -> check (positive, nonnegative), in the order of the constructor
@@ -67,27 +68,36 @@ class _Coefficients:
     def size(self) -> int:
         return int(np.prod(self._shape, dtype=int))
 
-    def coefficients(self, shape: tuple | None = None) -> tuple:
-        """The fields as float arrays broadcast to `shape` (default `shape`), in `FIELDS` order.
+    def parameters(self, shape: tuple | None = None) -> tuple:
+        """The fields (m, c, k, ...) as float arrays broadcast to `shape` (default `shape`), in `FIELDS` order.
 
-        The one place where a design's coefficients are broadcast; the arrays
-        are read-only views.
+        The one place where a design's fields are broadcast; the arrays are
+        read-only views.
         """
         shape = self._shape if shape is None else shape
         return tuple(np.broadcast_to(np.asarray(getattr(self, name), float), shape) for name in self.FIELDS)
 
+    def coefficients(self, shape: tuple | None = None) -> tuple:
+        """Former name of `parameters` (deprecated)."""
+        return compat.attribute(self, "coefficients")(shape)
+
     def broadcast(self):
         """The same designs with each field expanded to the full grid shape."""
-        return type(self)(*(x.copy() for x in self.coefficients())) if self.shape else self
+        return type(self)(*(x.copy() for x in self.parameters())) if self.shape else self
 
     def __getitem__(self, index):
         """One design or a sub-grid, indexed like an array of shape `shape`."""
-        return type(self)(*(x[index] for x in self.coefficients()))
+        return type(self)(*(x[index] for x in self.parameters()))
 
-    def rates(self, shape: tuple | None = None) -> tuple:
-        """(sigma, q, omega0^2) of the linear part, arrays broadcast to `shape` (`backpack.closed_form.rates`)."""
-        m, c, k = self.coefficients(shape)[:3]
-        return closed_form.rates(m, c, k)
+    @property
+    def rates(self) -> tuple:
+        """(sigma, q, omega0^2) of the linear part, arrays of shape `shape` (`backpack.closed_form.rates`).
+
+        Broadcast them to a larger grid with ``np.broadcast_to``; the former
+        call ``rates(shape)`` still works and warns.
+        """
+        m, c, k = self.parameters()[:3]
+        return compat.called_property(self, "rates", closed_form.rates(m, c, k))
 
     def system(self, drive: str = "force", shape: tuple | None = None) -> LinearSystem:
         """The state-space system of these designs, broadcast to `shape` (default `shape`).
@@ -103,7 +113,7 @@ class _Coefficients:
         A `CubicSuspension` adds its cubic terms as the system's `Nonlinearity`.
         """
         check.choice("drive", drive, DRIVES)
-        m, c, k, *cubic = self.coefficients(shape)
+        m, c, k, *cubic = self.parameters(shape)
         sigma, q, w2 = closed_form.rates(m, c, k)
         zero, one = np.zeros_like(m), np.ones_like(m)
         A = [[zero, one], [-w2, -2.0 * sigma]]
@@ -132,7 +142,7 @@ class _Coefficients:
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class Suspension(_Coefficients):
+class Suspension(_DesignGrid):
     """A backpack on a linear spring and damper: ``m u'' + c u' + k u = F(t)``.
 
     Parameters
@@ -158,7 +168,7 @@ class Suspension(_Coefficients):
     >>> s = Suspension(3.5, 2.0, 5.0)
     >>> round(s.zeta, 4), s.regime
     (0.239, 'underdamped')
-    >>> round(s.settling_time(), 2)
+    >>> round(s.envelope_settling_time(), 2)
     13.69
     >>> round(s.damped_period, 3)
     5.414
@@ -180,34 +190,34 @@ class Suspension(_Coefficients):
     @property
     def omega0(self):
         """Undamped natural frequency sqrt(k / m), rad/s."""
-        return check.scalar_or_array(np.sqrt(self.rates()[2]))
+        return check.scalar_or_array(np.sqrt(self.rates[2]))
 
     @property
     def natural_frequency(self):
         """Undamped natural frequency f_n = omega0 / (2 pi), Hz."""
-        return check.scalar_or_array(np.sqrt(self.rates()[2]) / (2.0 * np.pi))
+        return check.scalar_or_array(np.sqrt(self.rates[2]) / (2.0 * np.pi))
 
     @property
     def critical_damping(self):
         """c_c = 2 sqrt(k m): the damping at which the free response stops oscillating."""
-        m, _, k = self.coefficients()
+        m, _, k = self.parameters()
         return check.scalar_or_array(closed_form.critical_damping(m, k))
 
     @property
     def zeta(self):
         """Damping ratio c / c_c = c / (2 sqrt(k m)); the paper writes it xi and zeta."""
-        m, c, k = self.coefficients()
+        m, c, k = self.parameters()
         return check.scalar_or_array(c / closed_form.critical_damping(m, k))
 
     @property
     def sigma(self):
         """Decay rate of the free response's envelope, zeta omega0 = c / (2 m), 1/s."""
-        return check.scalar_or_array(self.rates()[0])
+        return check.scalar_or_array(self.rates[0])
 
     @property
     def discriminant(self):
         """``(c^2 - 4 k m) / (4 m^2)`` = omega0^2 (zeta^2 - 1): < 0 oscillates, > 0 does not."""
-        return check.scalar_or_array(self.rates()[1])
+        return check.scalar_or_array(self.rates[1])
 
     @property
     def omega_d(self):
@@ -216,7 +226,7 @@ class Suspension(_Coefficients):
         Critically damped and overdamped designs do not oscillate; for them
         `omega_d` is 0.0 (not NaN), so grids stay plottable.
         """
-        return check.scalar_or_array(np.sqrt(np.maximum(-self.rates()[1], 0.0)))
+        return check.scalar_or_array(np.sqrt(np.maximum(-self.rates[1], 0.0)))
 
     @property
     def damped_period(self):
@@ -238,12 +248,15 @@ class Suspension(_Coefficients):
     @property
     def eigenvalues(self):
         """The two roots of m s^2 + c s + k = 0, complex, stacked on a last axis of length 2."""
-        sigma, q, _ = self.rates()
+        sigma, q, _ = self.rates
         return closed_form.eigenvalues(sigma, q)
 
     # -- settling ----------------------------------------------------------------
-    def settling_time(self, tol: float = 0.02):
-        """Time after which the free (transient) response stays within `tol` of its initial size.
+    def envelope_settling_time(self, tol: float = 0.02):
+        """Time after which the free (transient) response's envelope stays within `tol` of its initial size.
+
+        A closed form of the design; `backpack.metrics.measured_settling_time`
+        measures the time on a record instead.
 
         Parameters
         ----------
@@ -275,7 +288,7 @@ class Suspension(_Coefficients):
         the stability notebook for what that means in a design map.
         """
         tol = check.fraction("tol", tol)
-        sig, q, w2 = self.rates()
+        sig, q, w2 = self.rates
         with np.errstate(divide="ignore", invalid="ignore"):
             t_under = np.where(sig > 0, np.log(1.0 / tol) / sig, np.inf)
         out = np.array(t_under, dtype=float)
@@ -283,6 +296,10 @@ class Suspension(_Coefficients):
         if np.any(mono):
             out[mono] = _monotone_settling(sig[mono], np.sqrt(np.maximum(q[mono], 0.0)), w2[mono], tol)
         return check.scalar_or_array(out)
+
+    def settling_time(self, tol: float = 0.02):
+        """Former name of `envelope_settling_time` (deprecated)."""
+        return compat.attribute(self, "settling_time")(tol)
 
 
 def _monotone_settling(sigma, r, omega0_sq, tol):
@@ -344,7 +361,7 @@ def _cubic_terms(m, c, k, k3, c3, outputs):
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class CubicSuspension(_Coefficients):
+class CubicSuspension(_DesignGrid):
     """A suspension with cubic stiffening and cubic damping terms.
 
     The force the suspension applies to the trunk (and, reversed, to the pack)

@@ -65,7 +65,7 @@ class _Trajectory:
             index = (index,)
         if len(index) > len(self.shape) or any(i is Ellipsis for i in index):
             raise IndexError(f"index {index!r} must address the design axes {self.shape} only")
-        design = type(self.suspension)(*(x[index] for x in self.suspension.coefficients(self.shape)))
+        design = type(self.suspension)(*(x[index] for x in self.suspension.parameters(self.shape)))
         pick = (lambda x: None if x is None else x[index])
         return replace(self, suspension=design, **{name: pick(getattr(self, name)) for name in self.STATES})
 
@@ -171,10 +171,10 @@ class BaseResponse(_Trajectory):
     @property
     def weight(self):
         """m g, N, shape `shape` (g = `backpack.units.G`)."""
-        return check.scalar_or_array(self.suspension.coefficients(self.shape)[0] * G)
+        return check.scalar_or_array(self.suspension.parameters(self.shape)[0] * G)
 
     @property
     def load(self) -> np.ndarray:
         """m (g + x''): the total downward force the pack puts on the trunk, N."""
-        m = self.suspension.coefficients(self.shape)[0][..., None]
+        m = self.suspension.parameters(self.shape)[0][..., None]
         return m * G - self.interface_force

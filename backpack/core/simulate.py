@@ -96,7 +96,7 @@ def _run(suspension, drive, t, x0, names, method, keep, make_problem):
     Returns the checked times and the states (None for one not kept).
     """
     check.choice("method", method, METHODS)
-    t = check.time_grid(t)
+    t = check.times(t)
     x0 = tuple(check.finite(name, x) for name, x in zip(names, x0))
     try:
         shape = np.broadcast_shapes(suspension.shape, *(x.shape for x in x0))
@@ -190,7 +190,7 @@ def simulate_base(suspension, t, trunk, z0=0.0, zdot0=0.0, method: str = "rk4", 
     ----------
     suspension : Suspension or CubicSuspension
         One design or a grid of them, in SI units (kg, N s/m, N/m; see
-        `backpack.units.paper_to_si` for the paper's N/mm).
+        `backpack.paper.numbers.paper_to_si` for the paper's N/mm).
     t : array_like, shape (nt,)
         Output times in s: 1-D, finite, strictly increasing, at least two;
         evenly spaced for ``"rk4"`` (the step is ``t[1] - t[0]``). For a

@@ -23,6 +23,7 @@ from typing import Callable
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 from . import closed_form
 
 
@@ -128,12 +129,15 @@ class LinearSystem:
     def is_linear(self) -> bool:
         return self.nonlinearity is None
 
+    @property
     def eigenvalues(self) -> np.ndarray:
-        """Eigenvalues of A, complex, shape ``shape + (n,)``."""
+        """Eigenvalues of A, complex, shape ``shape + (n,)`` (the former call ``eigenvalues()`` warns)."""
         if self.oscillator is not None:
             sigma, q, _ = self.oscillator
-            return closed_form.eigenvalues(sigma, q)
-        return np.linalg.eigvals(self.A)
+            value = closed_form.eigenvalues(sigma, q)
+        else:
+            value = np.linalg.eigvals(self.A)
+        return compat.called_property(self, "eigenvalues", value)
 
     def frequency_response(self, omega, output: str | None = None, input: int = 0) -> np.ndarray:
         """C (i omega I - A)^-1 B + D at the angular frequencies `omega` (rad/s), batched.

@@ -202,6 +202,12 @@ class HarmonicTrunk(TrunkMotion):
         return f"HarmonicTrunk({terms})"
 
 
+#: a sample rate within this relative distance of a number of at most `RATE_DIGITS` significant
+#: digits is that number (`SampledTrunk.sample_rate`): 1000 times the rounding of a long record's times
+RATE_RTOL = 1e-9
+RATE_DIGITS = 6
+
+
 @dataclass(frozen=True, eq=False)
 class SampledTrunk(TrunkMotion):
     """A sampled trunk signal, interpolated by a cubic spline.
@@ -252,7 +258,7 @@ class SampledTrunk(TrunkMotion):
 
     def __post_init__(self):
         check.choice("kind", self.kind, KINDS)
-        t = check.time_grid(self.t, name="t")
+        t = check.times(self.t, name="t")
         values = check.finite("values", self.values)
         if values.shape != t.shape:
             raise ValueError(f"`values` must have the shape of `t`, {t.shape}, got {values.shape}")
@@ -302,8 +308,25 @@ class SampledTrunk(TrunkMotion):
 
     @property
     def sample_rate(self) -> float:
-        """Samples per second, (n - 1) / (t[-1] - t[0]): exact for an evenly sampled record, Hz."""
-        return (self.t.size - 1) / (self.t[-1] - self.t[0])
+        """Samples per second, Hz: (n - 1) / (t[-1] - t[0]), the nominal rate where that is one.
+
+        Times built as ``arange(n) / fs`` give (n - 1) / (t[-1] - t[0]) within
+        a few rounding errors of `fs` (about n eps, 1e-12 for a day at 50 Hz),
+        not `fs` itself. A rate within `RATE_RTOL` of a number of at most
+        `RATE_DIGITS` significant digits is that number: a recorder's rate
+        (50, 100, 128 Hz, 102.4 Hz) is one, rounding is far inside the
+        tolerance, and any other rate lands that close to such a number by
+        chance only, and then moves by less than `RATE_RTOL`. So a record
+        sampled at 50 Hz has the rate 50.0 exactly, and grids built from it
+        (`backpack.analysis.measured.fine_grid`) are the nominal ones.
+
+        >>> import numpy as np
+        >>> SampledTrunk(np.arange(3001) / 50.0, np.zeros(3001), kind="acceleration").sample_rate
+        50.0
+        """
+        rate = float((self.t.size - 1) / (self.t[-1] - self.t[0]))
+        nominal = float(f"{rate:.{RATE_DIGITS}g}")
+        return nominal if abs(nominal - rate) <= RATE_RTOL * rate else rate
 
     def acceleration_pieces(self, t0: float, t1: float) -> tuple:
         """The spline of y'' on the samples' intervals: breaks (pieces,) and coefficients (pieces, 4), s^0 first.

@@ -1,4 +1,4 @@
-"""Units: the paper's numbers in SI, so that nobody mixes kg with N/mm.
+"""Units: the constants that convert to SI, so that nobody mixes kg with N/mm.
 
 The paper gives the pack's mass in kg but its damping in N s/mm and its
 stiffness in N/mm, and then solves ``m u'' + c u' + k u = F`` with the plain
@@ -7,13 +7,13 @@ thousand times larger in SI (1 N/mm = 1000 N/m, 1 N s/mm = 1000 N s/m), which
 is a different and much stiffer system (see the walking notebook).
 
 Everything in `backpack.trunk`, `simulate_base` and `backpack.frequency` takes SI: kg,
-N/m, N s/m, m, s (and Hz for frequencies). `paper_to_si` is the one place
-where the paper's units are converted.
+N/m, N s/m, m, s (and Hz for frequencies). The one place where the paper's
+units are converted is `backpack.paper.numbers.paper_to_si`, with the
+paper's other numbers.
 """
 from __future__ import annotations
 
-from .. import _validation as check
-from .model import Suspension
+from .. import compat
 
 #: newtons per metre in one newton per millimetre (and N s/m in one N s/mm)
 PER_MM = 1000.0
@@ -23,51 +23,6 @@ PER_MM = 1000.0
 G = 9.80665
 
 
-def paper_to_si(m, c, k) -> Suspension:
-    """The suspension whose coefficients the paper states, in SI units.
-
-    Parameters
-    ----------
-    m : float or array_like
-        Pack mass in kg (unchanged; the paper: 3.5 kg).
-    c : float or array_like
-        Damping coefficient in N s/mm, as the paper writes it (the paper's
-        preferred design: 2).
-    k : float or array_like
-        Stiffness in N/mm, as the paper writes it (the paper's preferred
-        design: 5).
-
-    Returns
-    -------
-    Suspension
-        ``Suspension(m, 1000 c, 1000 k)``: mass in kg, damping in N s/m,
-        stiffness in N/m. Arrays broadcast as in `Suspension`.
-
-    Raises
-    ------
-    TypeError, ValueError
-        If an argument is not a real number (or array of them) or is out of
-        the domain `Suspension` allows (m > 0, c >= 0, k > 0).
-
-    Notes
-    -----
-    Only damping and stiffness change: 1 N/mm = 1000 N/m and
-    1 N s/mm = 1000 N s/m. The damping ratio c / (2 sqrt(k m)) is therefore
-    sqrt(1000) ~ 31.6 times the one obtained by plugging the paper's numbers
-    in as they are, and the natural frequency sqrt(k / m) is also 31.6 times
-    higher.
-
-    Examples
-    --------
-    >>> from backpack.core.units import paper_to_si
-    >>> s = paper_to_si(3.5, 2.0, 5.0)
-    >>> s.c, s.k
-    (2000.0, 5000.0)
-    >>> round(s.zeta, 2), s.regime
-    (7.56, 'overdamped')
-    """
-    # checked here, in the caller's units, so that a message quotes the value given
-    m = check.positive("m", m)
-    c = check.nonnegative("c", c)
-    k = check.positive("k", k)
-    return Suspension(m, c * PER_MM, k * PER_MM)
+def __getattr__(name):
+    # `paper_to_si` converts the paper's numbers: it lives with them, in `backpack.paper.numbers`
+    return compat.moved(__name__, name)

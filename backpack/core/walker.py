@@ -46,6 +46,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 from .model import Suspension, freeze_fields
 from .solvers import METHODS
 from .solvers.contract import Problem
@@ -130,10 +131,14 @@ class Walker:
     def shape(self) -> tuple:
         return self._shape
 
-    def coefficients(self, shape: tuple | None = None) -> tuple:
+    def parameters(self, shape: tuple | None = None) -> tuple:
         """(M, c_leg, k_leg, m, c, k, T0) as float arrays broadcast to `shape` (default `shape`)."""
         shape = self._shape if shape is None else shape
         return tuple(np.broadcast_to(np.asarray(getattr(self, n), float), shape) for n in self.FIELDS)
+
+    def coefficients(self, shape: tuple | None = None) -> tuple:
+        """Former name of `parameters` (deprecated)."""
+        return compat.attribute(self, "coefficients")(shape)
 
     @property
     def linear(self) -> "Walker":
@@ -146,7 +151,7 @@ class Walker:
         return Suspension(self.M, self.c_leg, self.k_leg)
 
     def __getitem__(self, index):
-        fields = self.coefficients()
+        fields = self.parameters()
         return Walker(*(x[index] for x in fields), slack=self.slack)
 
     def modal_frequencies(self) -> np.ndarray:
@@ -156,7 +161,7 @@ class Walker:
         M = diag(M, m) and K = [[k_leg + k, -k], [-k, k]] in the absolute
         coordinates (y, x): omega^4 M m - omega^2 (k M + (k_leg + k) m) + k_leg k = 0.
         """
-        M, _, kl, m, _, k, _ = self.coefficients()
+        M, _, kl, m, _, k, _ = self.parameters()
         b = k * M + (kl + k) * m
         root = np.sqrt(b * b - 4.0 * M * m * kl * k)
         low = 2.0 * kl * k / (b + root)          # the small root without cancellation
@@ -165,7 +170,7 @@ class Walker:
 
     def system(self, shape: tuple | None = None) -> LinearSystem:
         """The state-space system of these designs: states (y, y', z, z'), input w, the `OUTPUTS`."""
-        M, cl, kl, m, c, k, T0 = self.coefficients(shape)
+        M, cl, kl, m, c, k, T0 = self.parameters(shape)
         zero, one = np.zeros_like(M), np.ones_like(M)
         both = 1.0 / m + 1.0 / M
         body_rate = [-kl / M, -cl / M, k / M, c / M]
@@ -255,7 +260,7 @@ def base_slack_system(suspension: Suspension, pretension=None, shape: tuple | No
     if not isinstance(suspension, Suspension):
         raise TypeError(f"`suspension` must be a backpack.Suspension, got {type(suspension).__name__}")
     shape = suspension.shape if shape is None else shape
-    m, c, k = suspension.coefficients(shape)
+    m, c, k = suspension.parameters(shape)
     T0 = m * G if pretension is None else np.broadcast_to(check.nonnegative("pretension", pretension), shape)
     linear = suspension.system("trunk", shape)
     return replace(linear, nonlinearity=_slack_terms(None, m, c, k, np.asarray(T0, float), linear.A))
@@ -353,7 +358,7 @@ def simulate_walker(walker: Walker, t, gait, y0=0.0, ydot0=0.0, z0=0.0, zdot0=0.
     if not isinstance(walker, Walker):
         raise TypeError(f"`walker` must be a backpack.walker.Walker, got {type(walker).__name__}")
     check.choice("method", method, METHODS)
-    t = check.time_grid(t)
+    t = check.times(t)
     x0 = tuple(check.finite(n, x) for n, x in zip(("y0", "ydot0", "z0", "zdot0"), (y0, ydot0, z0, zdot0)))
     shape = np.broadcast_shapes(walker.shape, *(np.shape(x) for x in x0))
     system = walker.system(shape)
@@ -364,14 +369,14 @@ def simulate_walker(walker: Walker, t, gait, y0=0.0, ydot0=0.0, z0=0.0, zdot0=0.
                       {"pieces": ("a sampled gait input (`calibrate`'s, a SampledTrunk of kind 'acceleration')", ""),
                        "sinusoids": ("a sum of sinusoids", "use 'exact', 'rk4' or 'scipy'")}, TypeError)
     x = METHODS[method](problem, t, x0, STATES)
-    T0 = walker.coefficients(shape)[-1]
+    T0 = walker.parameters(shape)[-1]
     return WalkerResponse(t, *x, system=system, gait=problem.input(t), pretension=np.asarray(T0), method=method)
 
 
 def simulate_base_slack(suspension: Suspension, t, trunk, z0=0.0, zdot0=0.0, pretension=None, method: str = "rk4"):
     """The one-mass model on the trunk `trunk` with a slack suspension, from (z0, zdot0): (z, zdot, system)."""
     check.choice("method", method, METHODS)
-    t = check.time_grid(t)
+    t = check.times(t)
     x0 = (check.finite("z0", z0), check.finite("zdot0", zdot0))
     system = base_slack_system(suspension, pretension, np.broadcast_shapes(suspension.shape, *(x.shape for x in x0)))
     trunk.check_covers(t)
@@ -393,7 +398,7 @@ def periodic_state(system: LinearSystem, t, w) -> tuple:
     -------
     tuple of n arrays of shape ``system.shape``
     """
-    t = check.time_grid(t, evenly_spaced=True)
+    t = check.times(t, evenly_spaced=True)
     w = check.samples("w", w)
     fs = (t.size - 1) / (t[-1] - t[0])
     f = np.fft.rfftfreq(t.size, 1.0 / fs)[1:]
@@ -469,14 +474,14 @@ def calibrate(body: Suspension, t, acceleration, band=(0.5, 10.0)) -> Calibratio
     """
     if not isinstance(body, Suspension) or body.shape:
         raise TypeError(f"`body` must be one backpack.Suspension (M, c_leg, k_leg), got {body!r}")
-    t = check.time_grid(t, evenly_spaced=True)
+    t = check.times(t, evenly_spaced=True)
     a = check.samples("acceleration", acceleration)
     if a.shape != t.shape:
         raise ValueError(f"`acceleration` must have the shape of `t`, {t.shape}, got {a.shape}")
     low, high = (float(check.positive("band", b)) for b in band)
     if not low < high:
         raise ValueError(f"`band` must be (low, high) with low < high, got {band!r}")
-    M, c_leg, k_leg = body.coefficients()
+    M, c_leg, k_leg = body.parameters()
     fs = (t.size - 1) / (t[-1] - t[0])
     f = np.fft.rfftfreq(t.size, 1.0 / fs)
     inside = (f >= low) & (f <= high)

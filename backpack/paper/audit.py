@@ -46,12 +46,14 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from .. import _validation as check
+from .. import compat
 from ..analysis import metrics
 from .. import paper
 from ..core.forcing import DEFAULT_HARMONICS, SquareWave
 from ..core.model import Suspension
 from ..core.results import Response
 from ..core.simulate import simulate, time_grid
+from ..core.solvers import rk4
 
 HOLDS = "holds"
 NOT_AS_STATED = "does not hold as stated"
@@ -396,16 +398,34 @@ ORIGIN = {
 }
 
 
-def resolves_forcing(h: float, harmonics: int) -> bool:
-    """Whether steps of `h` sample the series' highest harmonic, 2 harmonics - 1 rad/s, above its Nyquist rate.
+def unresolved_step(designs: Suspension, h: float, force: SquareWave) -> str:
+    """Why RK4 at step `h` does not resolve the series `force` on `designs`, or ``""`` if it does.
 
-    A coarser RK4 step turns step error into the response; checks on such a
-    record say nothing about the paper.
+    The criterion is the package's one (`backpack.core.solvers.rk4.resolves`):
+    a coarser RK4 step turns step error into the response, and checks on such
+    a record say nothing about the paper.
 
-    >>> resolves_forcing(0.02, 50), resolves_forcing(0.5, 50)
-    (True, False)
+    >>> pack = Suspension(3.5, 2.0, 5.0)
+    >>> unresolved_step(pack, 0.02, SquareWave(harmonics=50))
+    ''
+    >>> unresolved_step(pack, 0.5, SquareWave(harmonics=50))
+    "its highest harmonic, 99 rad/s, takes 49.50 rad per step and RK4's steady response is off by up to 17 % (more than 0.1 %)"
     """
-    return bool(float(h) * (2 * int(harmonics) - 1) < np.pi)
+    system, sinusoids = designs.system("force"), force.sinusoids()
+    if rk4.resolves(system, h, sinusoids):
+        return ""
+    return rk4.resolution_message(h, sinusoids, rk4.resolution_error(system, h, sinusoids))
+
+
+def resolves_forcing(h: float, harmonics: int) -> bool:
+    """Former test of a step against the series' highest harmonic (deprecated): use `unresolved_step`.
+
+    It now judges the paper's designs (`paper_designs`) on the package's one
+    criterion.
+    """
+    compat.warn("`backpack.paper.audit.resolves_forcing(h, harmonics)`",
+                "`unresolved_step(designs, h, force)` (the designs' steady error, `backpack.core.solvers.rk4.resolves`)")
+    return not unresolved_step(paper_designs()["paper"], h, SquareWave(harmonics=harmonics))
 
 
 @dataclass(frozen=True)
@@ -462,10 +482,11 @@ class AuditSettings:
                              f"got t_end = {self.t_end!r} and t_after = {self.t_after!r}")
         if self.h > self.t_end / 10:
             raise ValueError(f"`h` must be at most t_end / 10 = {self.t_end / 10:g} s, got {self.h!r}")
-        if self.harmonics is not None and not resolves_forcing(self.h, self.harmonics):
-            n = 2 * self.harmonics - 1
-            raise ValueError(f"`h` must resolve the series' highest harmonic, {n} rad/s (h < pi / {n} = "
-                             f"{np.pi / n:.3g} s), got h = {self.h!r}: a coarser step measures step error")
+        why = "" if self.harmonics is None else unresolved_step(paper_designs(self.m, self.intermediate)["paper"],
+                                                                self.h, self.force)
+        if why:
+            raise ValueError(f"`h` must resolve the series' harmonics on the audited designs, got h = {self.h!r}: "
+                             f"{why}; a coarser step measures step error")
 
     @property
     def force(self) -> SquareWave:
@@ -532,7 +553,7 @@ PERIOD_BAND = 1e-3
 
 
 def transient_measures(t, u_tr, tol: float):
-    """Settling time of each transient (`metrics.settling_time`) and its period, both from the record.
+    """Settling time of each transient (`metrics.measured_settling_time`) and its period, both from the record.
 
     The period is the mean spacing of the upward zero crossings while the
     transient lies outside `PERIOD_BAND` of its size (over the whole record if
@@ -544,8 +565,8 @@ def transient_measures(t, u_tr, tol: float):
     settle, period : ndarray, shape ``u_tr.shape[:-1]``
     """
     u_tr = np.atleast_2d(u_tr)
-    settle = np.atleast_1d(metrics.settling_time(t, u_tr, tol))
-    window = np.atleast_1d(metrics.settling_time(t, u_tr, PERIOD_BAND))
+    settle = np.atleast_1d(metrics.measured_settling_time(t, u_tr, tol))
+    window = np.atleast_1d(metrics.measured_settling_time(t, u_tr, PERIOD_BAND))
     period = np.array([metrics.oscillation_period(t[t <= min(ts, t[-1])], row[t <= min(ts, t[-1])])
                        if ts >= t[2] else np.inf for ts, row in zip(window, u_tr)])
     return settle, period
@@ -555,7 +576,7 @@ def measure_run(run: Response, settings: AuditSettings) -> Sweep:
     """The measurements of a simulated family `run` (designs on its first axis), as `measure` makes them."""
     if not isinstance(run, Response):
         raise TypeError(f"`run` must be a backpack.Response, got {type(run).__name__}")
-    t, s = run.t, Suspension(*run.suspension.coefficients(run.shape))
+    t, s = run.t, Suspension(*run.suspension.parameters(run.shape))
     late = t >= settings.t_after
     steady = metrics.steady_state_peaks(s, run.force, samples=STEADY_SAMPLES)
     u_tr, _ = metrics.transient(run)
@@ -566,7 +587,7 @@ def measure_run(run: Response, settings: AuditSettings) -> Sweep:
         s, float(t[-1]), np.abs(run.u[:, late]).max(-1), np.abs(run.v[:, late]).max(-1), np.abs(run.v).max(-1),
         np.atleast_1d(steady.displacement), np.atleast_1d(steady.velocity), period,
         np.atleast_1d(metrics.oscillation_period(t, u_ss)), run.force.period, settle, settle_fine,
-        np.atleast_1d(s.settling_time(settings.tol)), np.atleast_1d(s.settling_time(settings.tol / 2)),
+        np.atleast_1d(s.envelope_settling_time(settings.tol)), np.atleast_1d(s.envelope_settling_time(settings.tol / 2)),
         t, np.atleast_2d(u_tr))
 
 
@@ -742,7 +763,7 @@ def claim_decay_times(meas, settings) -> Claim:
     bands = exact_band(float(c.suspension.m if np.ndim(c.suspension.m) == 0 else c.suspension.m[0]))
     one_band = np.allclose(bands, bands[0], rtol=1e-9, atol=0)
     times = " and ".join(f"{tt:g} s (c = {cc:g})" for cc, tt in CLAIMED_DECAY)
-    at_band = np.atleast_1d(metrics.settling_time(c.t, c.transient[[i for i, _, _ in rows]], bands[0]))
+    at_band = np.atleast_1d(metrics.measured_settling_time(c.t, c.transient[[i for i, _, _ in rows]], bands[0]))
     note = (f"one band reproduces both times exactly on the envelope: tol = e^(−c t/2m) = {percent(bands[0])}, "
             f"the strongest support the paper gets; measured on the record at that band the transient settles at "
             f"{times_text(at_band, c.t_end)} s" if one_band else "no single band reproduces both times on the envelope: e^(−c t/2m) = "

@@ -20,7 +20,7 @@ from .. import _validation as check
 from ..analysis import metrics
 from .. import paper
 from .audit import (CLAIMED_DECAY, CLAIMS, ENVELOPE, RECORD, STEADY, AuditSettings, checks_text, claim_key,
-                    fmt, measure_run, percent, resolves_forcing, times_text, transient_measures)
+                    fmt, measure_run, percent, times_text, transient_measures, unresolved_step)
 from ..core.forcing import DEFAULT_HARMONICS, SquareWave
 from ..core.model import Suspension
 from ..core.results import Response
@@ -76,7 +76,7 @@ def figure_runs(m, c_fixed, k_values, k_fixed, c_values, method="rk4", harmonics
 
 
 def _subset(run: Response, index) -> Response:
-    designs = Suspension(*(np.asarray(v)[index] for v in run.suspension.coefficients(run.shape)))
+    designs = Suspension(*(np.asarray(v)[index] for v in run.suspension.parameters(run.shape)))
     return Response(run.t, run.u[index], run.v[index], designs, run.force, run.method)
 
 
@@ -142,7 +142,7 @@ def _in_paper_order(run: Response) -> Response:
     varied = "k" if np.ndim(s.k) else "c"
     x = np.asarray(getattr(s, varied), float)
     order = np.argsort(x) if varied == "k" else np.argsort(-x)
-    designs = Suspension(*(np.asarray(v)[order] for v in s.broadcast().coefficients()))
+    designs = Suspension(*(np.asarray(v)[order] for v in s.broadcast().parameters()))
     return Response(run.t, run.u[order], run.v[order], designs, run.force, run.method)
 
 
@@ -218,20 +218,20 @@ def untested(run: Response, runs: FigureRuns | None = None, t_after: float = 1.0
 
     A trend needs two designs, the steady state a damped pack, the peaks a
     record at least one forcing period longer than `t_after`, and a record
-    from RK4 a step that resolves the forcing (`backpack.audit.resolves_forcing`):
-    a coarser one would turn step error into findings about the paper.
+    from RK4 a step that resolves the forcing on the panel's designs
+    (`backpack.audit.unresolved_step`): a coarser one would turn step error
+    into findings about the paper.
 
     >>> runs = figure_runs(3.5, 2.0, [5.0, 10.0], 5.0, [2.0], t_end=10.0)
     >>> untested(runs.a), untested(runs.b)
     ('', 'it states a trend, and this panel has one design (c = 2 N s/m)')
     >>> coarse = figure_runs(3.5, 2.0, [5.0, 10.0], 5.0, [2.0, 1.0], h=0.5, t_end=40.0)
     >>> untested(coarse.a, coarse)
-    'the step h = 0.5 s does not resolve the forcing: its highest harmonic, 99 rad/s, needs h < 0.0317 s'
+    "the step h = 0.5 s does not resolve the forcing: its highest harmonic, 99 rad/s, takes 49.50 rad per step and RK4's steady response is off by up to 39 % (more than 0.1 %)"
     """
-    if runs is not None and runs.method == "rk4" and not resolves_forcing(runs.h, runs.force.harmonics):
-        n = 2 * runs.force.harmonics - 1
-        return (f"the step h = {runs.h:g} s does not resolve the forcing: its highest harmonic, {n} rad/s, "
-                f"needs h < {np.pi / n:.3g} s")
+    why = unresolved_step(run.suspension, runs.h, runs.force) if runs is not None and runs.method == "rk4" else ""
+    if why:
+        return f"the step h = {runs.h:g} s does not resolve the forcing: {why}"
     s = run.suspension
     varied = "k" if np.ndim(s.k) else "c"
     values = np.atleast_1d(getattr(s, varied))

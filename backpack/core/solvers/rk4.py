@@ -66,9 +66,8 @@ def stability_radius(direction):
 
 
 def _eigenvalues(system):
-    # a design or a system (anything with `eigenvalues`) or the eigenvalues themselves
-    lam = getattr(system, "eigenvalues", system)
-    return np.asarray(lam() if callable(lam) else lam, complex).ravel()
+    # a design or a system (anything with the property `eigenvalues`) or the eigenvalues themselves
+    return np.asarray(getattr(system, "eigenvalues", system), complex).ravel()
 
 
 def max_stable_step(system) -> float:
@@ -148,7 +147,7 @@ def solve(problem, t, x0, keep):
     nonlinear ones `solve_stages`. A state not named in `keep` is not stored
     (a rolling block of rows stands in for it) and is returned as None.
     """
-    t = check.time_grid(t, evenly_spaced=True)
+    t = check.times(t, evenly_spaced=True)
     system = problem.system
     if not system.is_linear:
         x = solve_stages(problem, t, x0)
@@ -332,7 +331,7 @@ def judged_designs(system, h):
     """
     from .. import system as systems
 
-    lam = np.asarray(system.eigenvalues(), complex).reshape(-1, system.n_states)
+    lam = np.asarray(system.eigenvalues, complex).reshape(-1, system.n_states)
     size = lam.shape[0]
     if size <= JUDGED_DESIGNS:
         return system
@@ -348,8 +347,52 @@ def judged_designs(system, h):
                                 states=system.states, outputs=system.outputs, inputs=system.inputs)
 
 
+def resolves(system, h: float, sinusoids) -> bool:
+    """Whether RK4 at step `h` resolves an input that is a sum of sinusoids, on every judged design.
+
+    The one resolution criterion of the package: RK4's steady error on the
+    input's harmonics (`steady_error`, on the designs of `judged_designs`) is
+    at most `RESOLUTION_TOL` of the steady response. `simulate` warns with
+    `ResolutionWarning` where it fails; the explorer and the audit ask it.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The designs' system (its linear part is judged).
+    h : float
+        RK4's step, s.
+    sinusoids : tuple
+        (omega, phase, amplitude) of the input, as an input's ``sinusoids()``.
+
+    Examples
+    --------
+    >>> from backpack import PAPER_FORCE, Suspension
+    >>> pack = Suspension(3.5, 2.0, 5.0).system("force")
+    >>> resolves(pack, 0.02, PAPER_FORCE.sinusoids()), resolves(pack, 0.5, PAPER_FORCE.sinusoids())
+    (True, False)
+    """
+    return resolution_error(system, h, sinusoids) <= RESOLUTION_TOL
+
+
+def resolution_error(system, h: float, sinusoids) -> float:
+    """The number `resolves` compares with `RESOLUTION_TOL`: `steady_error` on the `judged_designs`."""
+    h = float(h)
+    return steady_error(judged_designs(system, h), h, sinusoids)
+
+
+def resolution_message(h: float, sinusoids, error: float) -> str:
+    """Why a step does not resolve an input, in words: its highest harmonic, the angle per step, the error.
+
+    The clause that every report of an unresolved step quotes (the warning of
+    `simulate`, the explorer's readout, the audit's "not tested").
+    """
+    omega_max = float(np.max(np.asarray(sinusoids[0], float)))
+    return (f"its highest harmonic, {omega_max:.3g} rad/s, takes {omega_max * float(h):.2f} rad per step and "
+            f"RK4's steady response is off by up to {100 * error:.2g} % (more than {100 * RESOLUTION_TOL:g} %)")
+
+
 def warn_if_coarse(signal, t, system, stacklevel=4):
-    """Warn with `ResolutionWarning` when RK4's step misses the input's harmonics by more than `RESOLUTION_TOL`.
+    """Warn with `ResolutionWarning` where RK4's step does not resolve the input's harmonics (`resolves`).
 
     Only inputs that are sums of sinusoids (``sinusoids`` capability) are
     judged; the check is on the linear part of the system, on the designs of
@@ -358,13 +401,11 @@ def warn_if_coarse(signal, t, system, stacklevel=4):
     if "sinusoids" not in getattr(signal, "capabilities", ()) or t.size < 2:
         return
     h = float(t[1] - t[0])
-    error = steady_error(judged_designs(system, h), h, signal.sinusoids())
+    sinusoids = signal.sinusoids()
+    error = resolution_error(system, h, sinusoids)
     if error > RESOLUTION_TOL:
         import warnings
 
-        omega_max = float(np.max(np.asarray(signal.sinusoids()[0], float)))
-        warnings.warn(
-            f"RK4's step h = {h:g} is too coarse for the input's harmonics on these designs (the highest, "
-            f"{omega_max:.3g} rad/s, takes {omega_max * h:.2f} rad per step): the steady response is off by "
-            f"up to {100 * error:.2g} % (more than {100 * RESOLUTION_TOL:g} %); use a smaller step, fewer "
-            f"harmonics or method='analytic'", ResolutionWarning, stacklevel=stacklevel)
+        warnings.warn(f"RK4's step h = {h:g} s does not resolve the input's harmonics on these designs: "
+                      f"{resolution_message(h, sinusoids, error)}; use a smaller step, fewer harmonics or "
+                      f"method='analytic'", ResolutionWarning, stacklevel=stacklevel)

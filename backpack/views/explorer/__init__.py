@@ -19,7 +19,8 @@ tested by calling it with values and reading what it would draw.
   render.
 * `format_readout` -- the readout as aligned text in SI units for the widget
   layer, with a warning when RK4's step does not resolve the force
-  (`step_resolves`).
+  (`step_warning`, on the package's one criterion
+  `backpack.core.solvers.rk4.resolves`).
 * `controls` -- which controls apply to a choice of drive (the series or the
   exact wave) and method, and the methods that fit the drive.
 
@@ -35,11 +36,11 @@ Examples
 """
 from .figure import FIGSIZE, Explorer, sticky_limits
 from .view import (DEFAULTS, DRIVE_METHODS, DRIVES, HARMONICS_RANGE, LABELS, LOG_SLIDER_RANGES, MAP_C, MAP_K,
-                   MAP_RESONANCES, PARTS, RECORD_STEP, RESOLVING_STEP_ANGLE, SERIES, SLIDER_RANGES, STEPS,
+                   MAP_RESONANCES, PARTS, RECORD_STEP, SERIES, SLIDER_RANGES, STEPS,
                    Controls, View, check_method, controls, design_map, format_readout, highest_harmonic,
-                   step_resolves, step_warning, view_data)
+                   step_warning, view_data)
 
 __all__ = ["Controls", "DEFAULTS", "DRIVES", "DRIVE_METHODS", "Explorer", "FIGSIZE", "HARMONICS_RANGE", "LABELS",
-           "LOG_SLIDER_RANGES", "MAP_C", "MAP_K", "MAP_RESONANCES", "PARTS", "RECORD_STEP", "RESOLVING_STEP_ANGLE",
+           "LOG_SLIDER_RANGES", "MAP_C", "MAP_K", "MAP_RESONANCES", "PARTS", "RECORD_STEP",
            "SERIES", "SLIDER_RANGES", "STEPS", "View", "check_method", "controls", "design_map", "format_readout",
-           "highest_harmonic", "sticky_limits", "step_resolves", "step_warning", "view_data"]
+           "highest_harmonic", "sticky_limits", "step_warning", "view_data"]

@@ -215,7 +215,7 @@ class Explorer:
                 self.lines[q][part].set_data((t, y) if y is not None else ([], []))
                 if y is not None:
                     visible.append(y)
-            ts = view.readout["settling_time"]
+            ts = view.readout["envelope_settling_time"]
             vline = self.lines[q]["settling"]
             vline.set_xdata([ts, ts] if math.isfinite(ts) else [0.0, 0.0])
             vline.set_visible(math.isfinite(ts) and ts <= t[-1])

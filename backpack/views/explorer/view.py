@@ -10,7 +10,8 @@
 * `design_map` -- the settling time of the free response over a c x k grid,
   the map on which the current design is marked.
 * `format_readout` -- the readout as aligned text in SI units for the widget
-  layer; `step_warning` its line when RK4's step does not resolve the force.
+  layer; `step_warning` its line when RK4's step does not resolve the force
+  (`backpack.core.solvers.rk4.resolves`, the package's one criterion).
 * `controls` -- which controls apply to a choice of drive (`DRIVES`) and
   method, the methods that fit the drive (`DRIVE_METHODS`) and the
   `view_data` arguments they give.
@@ -20,19 +21,21 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ... import _validation as check
+from ... import compat
 from ... import paper
 from ...core.forcing import DEFAULT_HARMONICS, SquareWave
-from ...analysis.metrics import (QUANTITIES, settling_time, steady_state, steady_state_peaks,
+from ...analysis.metrics import (QUANTITIES, measured_settling_time, steady_state, steady_state_peaks,
                                  transient_settling_time)
 from ...core.model import Suspension
 from ...core.results import Response
 from ...core.simulate import simulate, time_grid
-from ...core.solvers.rk4 import max_stable_step
+from ...core.solvers.rk4 import ResolutionWarning, max_stable_step, resolution_error, resolution_message, resolves
 
 #: the explorer's parameters and their defaults: the paper's design and run
 DEFAULTS = {
@@ -102,10 +105,11 @@ DRIVE_METHODS = {"series": ("rk4", "analytic", "scipy"), "exact": ("exact", "sci
 #: the spacing of the plotted record for the methods other than RK4, which choose their own
 #: steps: the paper's, s
 RECORD_STEP = paper.STEP
-#: RK4 resolves a harmonic of angular frequency omega when it takes at least two steps per
-#: period of it, h omega <= pi (the Nyquist limit of the step grid); above it the record cannot
-#: represent the harmonic and the step error grows to a visible fraction of the response
-RESOLVING_STEP_ANGLE = math.pi
+
+
+class _Readout(compat.RenamedKeys):
+    # the readout's former key "settling_time" still reads, with the warning
+    WHAT = "explorer readout"
 
 
 def _force(harmonics):
@@ -224,11 +228,6 @@ def highest_harmonic(harmonics) -> float:
     return math.inf if force.is_exact else float(force.harmonic_numbers[-1]) / (force.period / (2.0 * math.pi))
 
 
-def step_resolves(h: float, omega: float) -> bool:
-    """True when an RK4 step `h` resolves a harmonic of angular frequency `omega`: h omega <= pi."""
-    return h * omega <= RESOLVING_STEP_ANGLE
-
-
 def check_keys(changes):
     unknown = sorted(set(changes) - set(DEFAULTS))
     if unknown:
@@ -266,15 +265,17 @@ def view_data(m=DEFAULTS["m"], c=DEFAULTS["c"], k=DEFAULTS["k"], harmonics=DEFAU
           ``damped_period`` (2 pi / omega_d, inf when it does not), from
           `Suspension`;
         * ``highest_harmonic``: the force's highest angular frequency, rad/s
-          (inf for the exact wave), and ``step_resolves_forcing``: for RK4,
-          whether its step resolves it (`step_resolves`), None for the other
+          (inf for the exact wave); for RK4 ``step_resolves_forcing``, whether
+          its step resolves the force on this design (the package's one
+          criterion, `backpack.core.solvers.rk4.resolves`), and
+          ``rk4_steady_error``, the number it judges; both None for the other
           methods, which choose their own steps;
-        * ``settling_time``: the closed-form 2 % settling time of the free
-          response, `Suspension.settling_time`;
+        * ``envelope_settling_time``: the closed-form 2 % settling time of the
+          free response's envelope, `Suspension.envelope_settling_time`;
         * ``transient_settling_time``: when the simulated transient
           displacement last leaves 2 % of its largest size,
-          `backpack.metrics.settling_time` (inf if it is still outside at
-          `t_end`; NaN for c = 0);
+          `backpack.metrics.measured_settling_time` (inf if it is still
+          outside at `t_end`; NaN for c = 0);
         * ``steady_state_peaks``: dict of the steady state's peak |u|, |u'|,
           |u''| and |k u + c u'| (`backpack.metrics.steady_state_peaks`:
           exact for the exact wave, sampled for a series), or None for c = 0.
@@ -291,7 +292,7 @@ def view_data(m=DEFAULTS["m"], c=DEFAULTS["c"], k=DEFAULTS["k"], harmonics=DEFAU
     >>> v = view_data(c=2.0, k=5.0)
     >>> v.t.shape, v.series["u"]["total"].shape
     ((2001,), (2001,))
-    >>> round(v.readout["settling_time"], 2)      # 2 m ln 50 / c
+    >>> round(v.readout["envelope_settling_time"], 2)      # 2 m ln 50 / c
     13.69
     """
     susp = Suspension(m, c, k)
@@ -299,7 +300,12 @@ def view_data(m=DEFAULTS["m"], c=DEFAULTS["c"], k=DEFAULTS["k"], harmonics=DEFAU
         check.single(name, value)  # the explorer shows one design
     force = _force(harmonics)
     t = time_grid(t_end, h)
-    response = simulate(susp, t, force, u0=u0, v0=v0, method=method)
+    steady_error = (resolution_error(susp.system("force"), float(h), force.sinusoids())
+                    if method == "rk4" and not force.is_exact else None)
+    with warnings.catch_warnings():
+        # an unresolved step is said once, by the readout's step warning, on the same criterion
+        warnings.simplefilter("ignore", ResolutionWarning)
+        response = simulate(susp, t, force, u0=u0, v0=v0, method=method)
     u, v = response.u, response.v
     series = {"u": {"total": u}, "v": {"total": v}, "f": {"total": response.interface_force}}
     damped = susp.c > 0
@@ -314,7 +320,7 @@ def view_data(m=DEFAULTS["m"], c=DEFAULTS["c"], k=DEFAULTS["k"], harmonics=DEFAU
     for q in SERIES:
         series[q]["steady"] = steady[q] if damped else None
         series[q]["transient"] = series[q]["total"] - steady[q] if damped else None
-    readout = {
+    readout = _Readout({
         "m": float(susp.m), "c": float(susp.c), "k": float(susp.k),
         "harmonics": force.harmonics, "u0": float(u0), "v0": float(v0),
         "t_end": float(t_end), "h": float(h), "method": method,
@@ -323,11 +329,14 @@ def view_data(m=DEFAULTS["m"], c=DEFAULTS["c"], k=DEFAULTS["k"], harmonics=DEFAU
         "damped_period": float(susp.damped_period),
         "f0": float(susp.omega0) / (2.0 * math.pi), "f_d": float(susp.omega_d) / (2.0 * math.pi),
         "highest_harmonic": highest_harmonic(harmonics),
-        "step_resolves_forcing": (step_resolves(float(h), highest_harmonic(harmonics)) if method == "rk4" else None),
-        "settling_time": float(susp.settling_time()),
-        "transient_settling_time": (float(settling_time(t, series["u"]["transient"])) if damped else math.nan),
+        "step_resolves_forcing": (None if steady_error is None else
+                                  resolves(susp.system("force"), float(h), force.sinusoids())),
+        "rk4_steady_error": steady_error,
+        "envelope_settling_time": float(susp.envelope_settling_time()),
+        "transient_settling_time": (float(measured_settling_time(t, series["u"]["transient"])) if damped
+                                    else math.nan),
         "steady_state_peaks": peaks,
-    }
+    })
     return View(t=t, series=series, readout=readout, design=(float(susp.c), float(susp.k)))
 
 
@@ -383,7 +392,7 @@ def _fmt(x) -> str:
 
 
 def _settling_lines(readout: dict) -> list[str]:
-    envelope, transient = readout["settling_time"], readout["transient_settling_time"]
+    envelope, transient = readout["envelope_settling_time"], readout["transient_settling_time"]
     if math.isinf(envelope):
         return ["settling time  never: an undamped pack does not settle (c = 0 N s/m)"]
     lines = [f"settling time  {_fmt(envelope)} s (2 % envelope, closed form)"]
@@ -399,11 +408,10 @@ def step_warning(readout: dict) -> str | None:
     """The readout's warning that RK4's step does not resolve the force, or None when it does (or for another method)."""
     if readout["step_resolves_forcing"] is not False:
         return None
-    omega, h = readout["highest_harmonic"], readout["h"]
-    return (f"step warning   h = {_fmt(h)} s does not resolve the force: its highest harmonic, {_fmt(omega)} rad/s "
-            f"({_fmt(omega / (2 * math.pi))} Hz), needs h <= pi / omega = {_fmt(RESOLVING_STEP_ANGLE / omega)} s "
-            f"(two RK4 steps per period); the curves and the simulated settling time carry step error: "
-            f"take a smaller h or fewer harmonics")
+    h = readout["h"]
+    why = resolution_message(h, _force(readout["harmonics"]).sinusoids(), readout["rk4_steady_error"])
+    return (f"step warning   h = {_fmt(h)} s does not resolve the force: {why}; the curves and the simulated "
+            f"settling time carry step error: take a smaller h or fewer harmonics")
 
 
 def format_readout(readout: dict) -> str:
