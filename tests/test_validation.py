@@ -108,11 +108,11 @@ CASES = [
      ["`keep`", "'u'", "'v'", "('u', 'a')"]),
     ("keep empty", lambda: simulate(PACK, T, keep=()), ValueError, ["`keep`", "()"]),
     # -- settling time
-    ("tol = 0", lambda: PACK.settling_time(0.0), ValueError, ["`tol`", "strictly between 0 and 1", "0.0"]),
-    ("tol = 1", lambda: PACK.settling_time(1), ValueError, ["`tol`", "strictly between 0 and 1", "1"]),
-    ("tol > 1", lambda: PACK.settling_time(2.0), ValueError, ["`tol`", "strictly between 0 and 1", "2.0"]),
-    ("tol NaN", lambda: PACK.settling_time(np.nan), ValueError, ["`tol`", "finite", "nan"]),
-    ("tol an array", lambda: PACK.settling_time([0.02, 0.05]), ValueError, ["`tol`", "between 0 and 1"]),
+    ("tol = 0", lambda: PACK.envelope_settling_time(0.0), ValueError, ["`tol`", "strictly between 0 and 1", "0.0"]),
+    ("tol = 1", lambda: PACK.envelope_settling_time(1), ValueError, ["`tol`", "strictly between 0 and 1", "1"]),
+    ("tol > 1", lambda: PACK.envelope_settling_time(2.0), ValueError, ["`tol`", "strictly between 0 and 1", "2.0"]),
+    ("tol NaN", lambda: PACK.envelope_settling_time(np.nan), ValueError, ["`tol`", "finite", "nan"]),
+    ("tol an array", lambda: PACK.envelope_settling_time([0.02, 0.05]), ValueError, ["`tol`", "between 0 and 1"]),
     # -- metrics
     ("steady state of an undamped pack", lambda: metrics.steady_state(Suspension(3.5, 0.0, 5.0), T),
      ValueError, ["`c`", "positive", "c = 0"]),
@@ -127,13 +127,13 @@ CASES = [
      ValueError, ["`samples`", "positive integer", "0"]),
     ("steady-state peaks chunk not whole", lambda: metrics.steady_state_peaks(PACK, chunk=10.5), TypeError,
      ["`chunk`", "positive integer", "10.5"]),
-    ("settling time of a signal, bad tol", lambda: metrics.settling_time(T, np.exp(-T), tol=1.2), ValueError,
+    ("settling time of a signal, bad tol", lambda: metrics.measured_settling_time(T, np.exp(-T), tol=1.2), ValueError,
      ["`tol`", "strictly between 0 and 1", "1.2"]),
-    ("settling time of a signal, wrong length", lambda: metrics.settling_time(T, np.ones(7)), ValueError,
+    ("settling time of a signal, wrong length", lambda: metrics.measured_settling_time(T, np.ones(7)), ValueError,
      ["`x`", "last axis", "51", "(7,)"]),
-    ("settling time of a signal, NaN", lambda: metrics.settling_time(T, np.r_[np.ones(50), np.nan]),
+    ("settling time of a signal, NaN", lambda: metrics.measured_settling_time(T, np.r_[np.ones(50), np.nan]),
      ValueError, ["`x`", "finite", "nan"]),
-    ("settling time of a signal, t not increasing", lambda: metrics.settling_time(T[::-1], np.ones(51)),
+    ("settling time of a signal, t not increasing", lambda: metrics.measured_settling_time(T[::-1], np.ones(51)),
      ValueError, ["`t`", "strictly increasing"]),
     ("transient of something else", lambda: metrics.transient((T, T)), TypeError,
      ["`response`", "backpack.Response", "tuple"]),
@@ -171,7 +171,7 @@ def test_good_neighbours_of_the_bad_inputs_are_accepted():
     SquareWave(harmonics=1)
     SquareWave(harmonics=np.int32(7))
     SquareWave(amplitude=0.0)
-    assert PACK.settling_time(0.999) > 0 and PACK.settling_time(1e-12) > 0
+    assert PACK.envelope_settling_time(0.999) > 0 and PACK.envelope_settling_time(1e-12) > 0
     # an uneven grid is fine for the methods that do not step
     uneven = np.array([0.0, 0.02, 0.05, 0.06, 1.0])
     for method, force in [("scipy", SquareWave()), ("exact", SquareWave()), ("analytic", SquareWave(harmonics=3))]:
@@ -185,3 +185,13 @@ def test_good_neighbours_of_the_bad_inputs_are_accepted():
     with pytest.warns(ResolutionWarning):
         assert np.isfinite(simulate(Suspension(1.0, 0.0, 1e5), h * np.arange(50)).u).all()
     assert metrics.pareto_front([], []).shape == (0,)
+
+
+def test_the_former_name_of_the_times_check_warns_and_checks_the_same():
+    from backpack import _validation as check
+
+    t = np.linspace(0.0, 1.0, 11)
+    with pytest.warns(DeprecationWarning, match=r"_validation.time_grid` is deprecated; use `.*_validation.times`"):
+        np.testing.assert_array_equal(check.time_grid(t, evenly_spaced=True), check.times(t, evenly_spaced=True))
+    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="`t` must be strictly increasing"):
+        check.time_grid(t[::-1])

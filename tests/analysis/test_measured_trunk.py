@@ -317,15 +317,15 @@ def test_bouts_and_step_frequency_agree_with_gaitpy(bouts):
 def test_spline_invents_no_energy_above_nyquist(bouts):
     class LinearTrunk:
         # the piecewise-linear interpolant: kinks at every sample, the counter-example
-        def __init__(self, t, a):
-            self.t, self.a, self.span = t, a, (float(t[0]), float(t[-1]))
+        def __init__(self, t, a, sample_rate):
+            self.t, self.a, self.span, self.sample_rate = t, a, (float(t[0]), float(t[-1])), sample_rate
 
         def acceleration(self, t):
             return np.interp(t, self.t, self.a)
 
     for b in bouts:
-        spline = spectral_leakage(b.trunk(), b.fs)
-        linear = spectral_leakage(LinearTrunk(b.t, b.acceleration), b.fs)
+        spline = spectral_leakage(b.trunk())
+        linear = spectral_leakage(LinearTrunk(b.t, b.acceleration, b.fs))
         # the band-pass leaves nothing above 15 Hz; the cubic's images of 0-15 Hz content above
         # fs/2 = 25 Hz are attenuated by ~(15/35)^4 in amplitude, so well below 1e-4 of the power
         assert spline < 1e-4
@@ -335,7 +335,7 @@ def test_spline_invents_no_energy_above_nyquist(bouts):
 def test_pack_on_the_measured_trunk_rk4_against_dop853(bouts):
     b = bouts[-1]
     trunk = b.trunk()
-    t = fine_grid(trunk, b.fs)
+    t = fine_grid(trunk)
     design = Suspension(5.0, 2 * 0.1 * np.sqrt(870.0 * 5.0), 870.0)
     rk4 = simulate_base(design, t, trunk)
     ref = simulate_base(design, t, trunk, method="scipy")
@@ -348,8 +348,8 @@ def test_response_map_matches_single_designs(bouts):
     b = bouts[-1]
     trunk = b.trunk()
     c, k = np.array([20.0, 200.0]), np.array([500.0, 2000.0, 8000.0])
-    grid = response_map(5.0, c, k, trunk, b.fs, substeps=8)
-    one = summarise(simulate_base(Suspension(5.0, c[1], k[2]), fine_grid(trunk, b.fs, 8), trunk))
+    grid = response_map(5.0, c, k, trunk, substeps=8)
+    one = summarise(simulate_base(Suspension(5.0, c[1], k[2]), fine_grid(trunk, 8), trunk))
     assert grid.force_rms.shape == (2, 3)
     # the same arithmetic on the same grid, one design against a row of three
     assert grid.force_rms[1, 2] == pytest.approx(float(one.force_rms), rel=1e-12)
@@ -358,10 +358,37 @@ def test_response_map_matches_single_designs(bouts):
     assert np.all(grid.stroke_peak[:, -1] < grid.stroke_peak[:, 0])
 
 
+def test_a_bout_trunk_knows_its_nominal_rate_exactly(bouts):
+    # the bouts' times are arange(n) / fs: the trunk's rate is fs itself, so its grids are the nominal ones
+    for b in bouts:
+        trunk = b.trunk()
+        assert trunk.sample_rate == b.fs == 50.0
+        t = fine_grid(trunk, 4)
+        np.testing.assert_array_equal(t, trunk.span[0] + np.arange(t.size) / (b.fs * 4))
+
+
+def test_the_former_fs_argument_warns_gives_the_same_and_refuses_another_rate(bouts):
+    b = bouts[-1]
+    trunk = b.trunk()
+    with pytest.warns(DeprecationWarning, match=r"fine_grid\(fs=...\)"):
+        np.testing.assert_array_equal(fine_grid(trunk, 4, fs=b.fs), fine_grid(trunk, 4))
+    with pytest.warns(DeprecationWarning, match=r"spectral_leakage\(fs=...\)"):
+        assert spectral_leakage(trunk, fs=b.fs) == spectral_leakage(trunk)
+    c, k = np.array([200.0]), np.array([2000.0])
+    with pytest.warns(DeprecationWarning, match=r"response_map\(fs=...\)"):
+        old = response_map(5.0, c, k, trunk, 2, fs=b.fs)
+    assert old.force_rms == response_map(5.0, c, k, trunk, 2).force_rms
+    with pytest.warns(DeprecationWarning), pytest.raises(ValueError, match="`fs` = 100.0 contradicts"):
+        fine_grid(trunk, fs=100.0)
+    # a signal that does not say its rate is refused, naming what is missing
+    with pytest.raises(TypeError, match="`sample_rate`"):
+        fine_grid(object())
+
+
 def test_rigid_limit_force_is_mass_times_trunk_acceleration(bouts):
     b = bouts[-1]
     trunk = b.trunk()
-    t = fine_grid(trunk, b.fs)
+    t = fine_grid(trunk)
     k = 5.0 * (2 * np.pi * 100.0) ** 2                             # f_n = 100 Hz, far above the gait
     stiff = Suspension(5.0, 2 * 0.7 * np.sqrt(k * 5.0), k)
     s = summarise(simulate_base(stiff, t, trunk))

@@ -38,7 +38,7 @@ def _textbook_harmonic(m, c, k, n, f0, t):
 def test_single_harmonic_steady_state_is_the_textbook_frequency_response(m, c, k):
     t = np.linspace(0.0, 2 * np.pi, 4001)
     F = SquareWave(harmonics=1)
-    b1 = F.coefficients[0]  # 4 / pi
+    b1 = F.harmonic_amplitudes[0]  # 4 / pi
     X, u_ref, v_ref = _textbook_harmonic(m, c, k, 1.0, b1, t)
     u, v = metrics.steady_state(Suspension(m, c, k), t, F)
     # two algebraically equal forms of one closed form: rounding only
@@ -53,7 +53,7 @@ def test_series_steady_state_is_the_sum_of_the_harmonic_responses():
     m, c, k = 3.5, 2.0, 5.0
     t = np.linspace(0.0, 2 * np.pi, 1001)
     F = SquareWave(amplitude=0.8, harmonics=6)
-    u_ref = sum(_textbook_harmonic(m, c, k, n, b, t)[1] for n, b in zip(F.harmonic_numbers, F.coefficients))
+    u_ref = sum(_textbook_harmonic(m, c, k, n, b, t)[1] for n, b in zip(F.harmonic_numbers, F.harmonic_amplitudes))
     u, _ = metrics.steady_state(Suspension(m, c, k), t, F)
     np.testing.assert_allclose(u, u_ref, rtol=0, atol=1e-14)  # as above, six terms
 
@@ -156,8 +156,8 @@ def test_signal_settling_time_equals_the_closed_form_for_monotone_decay(zeta):
     dt = 1e-3
     t = np.arange(0.0, 80.0, dt)
     r = simulate(s, t, SquareWave(0.0), u0=1.0, v0=0.0, method="exact")  # released from u = 1 at rest
-    ts_signal = metrics.settling_time(t, r.u)
-    ts_model = s.settling_time()
+    ts_signal = metrics.measured_settling_time(t, r.u)
+    ts_model = s.envelope_settling_time()
     # both find where the same curve crosses 2 %; the signal version interpolates
     # linearly between samples, off by at most dt^2 |u''| / (8 |u'|) at the crossing
     i = int(np.searchsorted(t, ts_model))
@@ -171,22 +171,22 @@ def test_signal_settling_time_is_within_a_damped_period_of_the_envelope_time(c):
     s = Suspension(3.5, c, 5.0)
     t = np.arange(0.0, 120.0, 2e-3)
     r = simulate(s, t, SquareWave(0.0), u0=1.0, v0=0.0, method="exact")
-    ts_signal = metrics.settling_time(t, r.u)
+    ts_signal = metrics.measured_settling_time(t, r.u)
     # the oscillation last leaves the band at a peak, and its peaks lie on an
     # envelope 1 / sqrt(1 - zeta^2) above e^{-sigma t}: the two readings differ
     # by less than one damped period
-    assert abs(ts_signal - s.settling_time()) < 2 * np.pi / s.omega_d
+    assert abs(ts_signal - s.envelope_settling_time()) < 2 * np.pi / s.omega_d
 
 
 def test_signal_settling_time_edge_cases():
     t = np.linspace(0.0, 10.0, 10001)
     x = np.exp(-t)
     # e^{-t} = 0.02 at ln 50; linear interpolation errs by dt^2 / 8 in time at most
-    assert metrics.settling_time(t, x) == pytest.approx(np.log(50.0), abs=1e-6 / 8 + 1e-12)
-    assert metrics.settling_time(t, -3.0 * x) == pytest.approx(np.log(50.0), abs=1e-6)  # |x|, and scale-free
-    assert metrics.settling_time(t, np.exp(-0.1 * t)) == np.inf  # still outside the band at the end
-    assert metrics.settling_time(t, np.zeros_like(t)) == t[0]  # never outside
-    both = metrics.settling_time(t, np.stack([x, np.exp(-2 * t)]), tol=0.05)
+    assert metrics.measured_settling_time(t, x) == pytest.approx(np.log(50.0), abs=1e-6 / 8 + 1e-12)
+    assert metrics.measured_settling_time(t, -3.0 * x) == pytest.approx(np.log(50.0), abs=1e-6)  # |x|, and scale-free
+    assert metrics.measured_settling_time(t, np.exp(-0.1 * t)) == np.inf  # still outside the band at the end
+    assert metrics.measured_settling_time(t, np.zeros_like(t)) == t[0]  # never outside
+    both = metrics.measured_settling_time(t, np.stack([x, np.exp(-2 * t)]), tol=0.05)
     np.testing.assert_allclose(both, [np.log(20.0), np.log(20.0) / 2], atol=1e-6)
 
 
@@ -348,7 +348,7 @@ def _simulated_settling(s, tol, force=None, t_end=60.0, h=0.002):
     force = force or SquareWave()
     t = time_grid(t_end, h)
     run = simulate(s, t, force, 0.0, 1.0, method="exact" if force.is_exact else "analytic")
-    return metrics.settling_time(t, metrics.transient(run)[0], tol)
+    return metrics.measured_settling_time(t, metrics.transient(run)[0], tol)
 
 
 def test_transient_settling_matches_the_simulated_transient_through_critical_damping():
@@ -359,7 +359,7 @@ def test_transient_settling_matches_the_simulated_transient_through_critical_dam
     closed = metrics.transient_settling_time(s, 0.0, 1.0, tol=0.02)
     np.testing.assert_allclose(closed, _simulated_settling(s, 0.02), atol=5e-3)
     below = zeta < 1
-    assert np.all(s.settling_time()[below] < closed[below] - 1.0)
+    assert np.all(s.envelope_settling_time()[below] < closed[below] - 1.0)
 
 
 def test_transient_settling_is_continuous_in_zeta():
@@ -368,7 +368,7 @@ def test_transient_settling_is_continuous_in_zeta():
     zeta = np.linspace(0.9, 1.1, 20001)
     closed = metrics.transient_settling_time(Suspension(3.5, zeta * 2 * np.sqrt(5.0 * 3.5), 5.0), 0.0, 1.0)
     assert np.max(np.abs(np.diff(closed))) < 1e-3
-    envelope = Suspension(3.5, zeta * 2 * np.sqrt(5.0 * 3.5), 5.0).settling_time()
+    envelope = Suspension(3.5, zeta * 2 * np.sqrt(5.0 * 3.5), 5.0).envelope_settling_time()
     assert np.max(np.abs(np.diff(envelope))) > 1.0   # the envelope time jumps at zeta = 1
 
 
@@ -393,3 +393,21 @@ def test_transient_settling_edge_cases():
         metrics.transient_settling_time(s, 0.0, 1.0, tol=1.5)
     with pytest.raises(TypeError, match="`suspension`"):
         metrics.transient_settling_time((3.5, 2.0, 5.0), 0.0, 1.0)
+
+
+# -- former names ---------------------------------------------------------------------------
+
+def test_the_former_settling_names_warn_and_give_the_same_values():
+    t = np.linspace(0.0, 10.0, 1001)
+    x = np.exp(-t) * np.cos(3 * t)
+    with pytest.warns(DeprecationWarning, match=r"metrics.settling_time` is deprecated; use `.*measured_settling_time`"):
+        old = metrics.settling_time(t, x, 0.05)
+    assert old == metrics.measured_settling_time(t, x, 0.05)
+    with pytest.warns(DeprecationWarning):
+        from backpack.analysis.metrics import settling_time
+    assert settling_time is metrics.measured_settling_time
+    dm = metrics.design_metrics(Suspension(3.5, np.array([0.5, 2.0]), 5.0))
+    with pytest.warns(DeprecationWarning, match=r"DesignMetrics.settling_time` is deprecated; use `\.envelope_settling_time`"):
+        np.testing.assert_array_equal(dm.settling_time, dm.envelope_settling_time)
+    with pytest.raises(AttributeError):
+        metrics.no_such_function

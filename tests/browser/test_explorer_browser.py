@@ -346,9 +346,10 @@ def test_every_control_updates_the_live_figure(jupyterlab, browser_page, build_d
     # the long message wraps inside the readout; the controls keep their place and show their values
     _check_layout(page, f"{size}, with the step warning")
     page.screenshot(path=str(build_dir / f"explorer_{size}_warning.png"))
-    # fewer harmonics resolve it: 5 harmonics, highest 9 rad/s
-    _changed(page, readout, _keys(page, LABELS["harmonics"], "ArrowLeft", 45), "harmonics")
-    expect("harmonics", harmonics=5)
+    # fewer harmonics resolve it on the package's one criterion (RK4's steady error at most 0.1 %):
+    # 2 harmonics, highest 3 rad/s, off by 0.03 % at this design (5 harmonics would still be off by 5 %)
+    _changed(page, readout, _keys(page, LABELS["harmonics"], "ArrowLeft", 48), "harmonics")
+    expect("harmonics", harmonics=2)
     assert "step warning" not in readout.inner_text()
 
     # the force: the exact wave offers its own methods, and harmonics and h no longer apply
@@ -365,7 +366,7 @@ def test_every_control_updates_the_live_figure(jupyterlab, browser_page, build_d
     page.screenshot(path=str(build_dir / f"explorer_{size}_exact.png"))
     # back to the series: scipy fits it too and stays; h applies again only with rk4
     _changed(page, readout, _select(page, "drive", DRIVES["series"]), "the series")
-    expect("the series", harmonics=5)
+    expect("the series", harmonics=2)
     assert page.evaluate(OPTIONS, "method") == list(DRIVE_METHODS["series"])
     assert not page.evaluate(DISABLED, "explorer-control-harmonics") and page.evaluate(DISABLED, "explorer-control-h")
     _changed(page, readout, _select(page, "method", "rk4"), "method rk4")

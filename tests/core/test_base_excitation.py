@@ -1,4 +1,4 @@
-"""The pack driven by the trunk: closed form vs RK4 vs scipy, frequency response, cubic option, units."""
+"""The pack driven by the trunk: closed form vs RK4 vs scipy, frequency response, cubic option."""
 import numpy as np
 import pytest
 
@@ -6,7 +6,8 @@ from backpack import (BaseResponse, CubicSuspension, Suspension, interface_force
                       peak_transmissibility_frequency, read_trunk_csv, relative_displacement_gain,
                       simulate_base, transmissibility, write_trunk_csv)
 from backpack.core.trunk import HarmonicTrunk, SampledTrunk, TrunkMotion
-from backpack.core.units import G, PER_MM, paper_to_si
+from backpack.core.units import G
+from backpack.paper.numbers import paper_to_si
 
 #: three regimes: the paper's design in SI (overdamped, zeta 7.6), a suspended-load pack
 #: (underdamped, zeta 0.1, natural frequency 2.1 Hz) and the paper's numbers plugged in as they are
@@ -362,25 +363,6 @@ def test_result_is_frozen():
     assert isinstance(r, BaseResponse)
     with pytest.raises(AttributeError):
         r.z = None
-
-
-# -- units --------------------------------------------------------------------------------------------
-
-def test_paper_to_si():
-    s = paper_to_si(3.5, 2.0, 5.0)
-    assert (s.m, s.c, s.k) == (3.5, 2000.0, 5000.0)
-    assert PER_MM == 1000.0
-    # zeta and omega0 scale by sqrt(1000) against the numbers plugged in as they are
-    assert s.zeta == pytest.approx(np.sqrt(1000.0) * PLUGGED.zeta, rel=1e-14)
-    assert s.omega0 == pytest.approx(np.sqrt(1000.0) * PLUGGED.omega0, rel=1e-14)
-    assert s.zeta == pytest.approx(2000.0 / (2 * np.sqrt(5000.0 * 3.5)), rel=1e-15)
-    grid = paper_to_si(3.5, np.array([0.5, 2.0])[:, None], np.array([5.0, 10.0, 20.0]))
-    assert grid.shape == (2, 3)
-    # the message quotes the value in the caller's units, not the converted one
-    with pytest.raises(ValueError, match="`k` must be positive, got .*-5.0"):
-        paper_to_si(3.5, 2.0, -5.0)
-    with pytest.raises(TypeError, match="`c` must be a real number"):
-        paper_to_si(3.5, "2 N s/mm", 5.0)
 
 
 class _Glitch(TrunkMotion):

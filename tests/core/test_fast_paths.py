@@ -145,8 +145,8 @@ def metrics_grid():
 def test_design_metrics_equals_the_closed_forms():
     s = metrics_grid()
     dm = design_metrics(s)
-    assert dm.settling_time.shape == s.shape and dm.displacement.shape == s.shape
-    np.testing.assert_array_equal(dm.settling_time, s.settling_time(0.02))
+    assert dm.envelope_settling_time.shape == s.shape and dm.displacement.shape == s.shape
+    np.testing.assert_array_equal(dm.envelope_settling_time, s.envelope_settling_time(0.02))
     peaks = steady_state_peaks(s, SquareWave())
     for q in QUANTITIES:
         np.testing.assert_array_equal(getattr(dm, q), getattr(peaks, q))
@@ -154,7 +154,7 @@ def test_design_metrics_equals_the_closed_forms():
     # the textbook envelope time of an underdamped design, 2 m ln(1/tol) / c
     under = np.broadcast_to(s.regime == "underdamped", s.shape)
     textbook = np.broadcast_to(2 * M * np.log(50.0) / s.c, s.shape)
-    np.testing.assert_allclose(dm.settling_time[under], textbook[under], rtol=1e-14)
+    np.testing.assert_allclose(dm.envelope_settling_time[under], textbook[under], rtol=1e-14)
 
 
 def test_design_metrics_peaks_equal_the_densely_sampled_steady_state():
@@ -178,7 +178,7 @@ def test_design_metrics_chunked_equals_unchunked():
     s = metrics_grid()
     whole = design_metrics(s, tol=0.05)
     parts = design_metrics(s, tol=0.05, chunk=7)  # 391 designs: 56 chunks, the last short
-    for name in ("settling_time",) + QUANTITIES:
+    for name in ("envelope_settling_time",) + QUANTITIES:
         # element-wise arithmetic, chunk-independent up to the last bit of a
         # vectorised transcendental; 1e-14 allows for that
         np.testing.assert_allclose(getattr(parts, name), getattr(whole, name), rtol=1e-14, atol=0, err_msg=name)
@@ -192,9 +192,9 @@ def test_design_metrics_of_a_series_and_of_one_design():
     for q in QUANTITIES:
         np.testing.assert_allclose(getattr(dm, q), getattr(peaks, q), rtol=1e-14, err_msg=q)
     one = design_metrics(Suspension(M, 2.0, 5.0))
-    assert isinstance(one.settling_time, float) and isinstance(one.interface_force, float)
+    assert isinstance(one.envelope_settling_time, float) and isinstance(one.interface_force, float)
     # c = 2, m = 3.5: 7 ln 50 / 2
-    assert one.settling_time == pytest.approx(3.5 * np.log(50.0), rel=1e-14)
+    assert one.envelope_settling_time == pytest.approx(3.5 * np.log(50.0), rel=1e-14)
 
 
 @pytest.mark.parametrize("kwargs, error, match", [

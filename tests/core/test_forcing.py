@@ -43,7 +43,7 @@ def test_force_keeps_the_shape_of_its_argument():
 def test_series_harmonics_and_coefficients():
     F = SquareWave(amplitude=1.5, harmonics=4)
     np.testing.assert_array_equal(F.harmonic_numbers, [1.0, 3.0, 5.0, 7.0])
-    np.testing.assert_allclose(F.coefficients, 4 * 1.5 / (np.pi * np.array([1, 3, 5, 7])), rtol=1e-15)
+    np.testing.assert_allclose(F.harmonic_amplitudes, 4 * 1.5 / (np.pi * np.array([1, 3, 5, 7])), rtol=1e-15)
     assert not F.is_exact
     with pytest.raises(ValueError, match="infinitely many harmonics"):
         SquareWave().harmonic_numbers
@@ -57,7 +57,7 @@ def test_series_coefficients_are_the_fourier_coefficients_of_the_exact_wave(n):
     b_n = sum(quad(lambda t: float(F(t)) * np.sin(n * t), a, a + np.pi, epsabs=1e-13, epsrel=0.0)[0]
               for a in (0.0, np.pi)) / np.pi
     series = SquareWave(A, harmonics=5)
-    expected = dict(zip(series.harmonic_numbers.astype(int), series.coefficients)).get(n, 0.0)
+    expected = dict(zip(series.harmonic_numbers.astype(int), series.harmonic_amplitudes)).get(n, 0.0)
     # quad integrates a smooth integrand on each piece to its requested 1e-13
     assert b_n == pytest.approx(expected, abs=1e-12)
     # and the cosine coefficients vanish: the wave is odd

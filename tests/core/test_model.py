@@ -117,7 +117,7 @@ def test_every_property_of_a_grid_has_the_grid_shape_and_the_single_design_value
                 else:
                     assert value[i, j] == pytest.approx(single, rel=RTOL_ROUNDING, abs=0.0)
     assert grid.eigenvalues.shape == (3, 4, 2)
-    assert grid.settling_time().shape == (3, 4)
+    assert grid.envelope_settling_time().shape == (3, 4)
 
 
 def test_indexing_a_grid_gives_the_single_design():
@@ -152,16 +152,16 @@ def test_underdamped_settling_time_is_the_envelope_time(c, tol):
     m, k = 3.5, 5.0
     s = Suspension(m, c, k)
     assert s.regime == "underdamped"
-    assert s.settling_time(tol) == pytest.approx(np.log(1.0 / tol) * 2.0 * m / c, rel=RTOL_ROUNDING)
+    assert s.envelope_settling_time(tol) == pytest.approx(np.log(1.0 / tol) * 2.0 * m / c, rel=RTOL_ROUNDING)
 
 
 def test_two_percent_rule_is_7_82_m_over_c():
     s = Suspension(3.5, 2.0, 5.0)
     # 2 ln 50 = 7.824: three significant digits, as the rule is quoted
-    assert s.settling_time() / (s.m / s.c) == pytest.approx(7.82, abs=5e-3)
+    assert s.envelope_settling_time() / (s.m / s.c) == pytest.approx(7.82, abs=5e-3)
     # the textbook 8 m / c rounds ln 50 = 3.912 up to 4: 2.2 % longer
-    assert 8.0 / (s.settling_time() / (s.m / s.c)) == pytest.approx(4.0 / np.log(50.0), rel=RTOL_ROUNDING)
-    assert s.settling_time() == pytest.approx(13.69, abs=5e-3)  # the docstring's example, 4 digits
+    assert 8.0 / (s.envelope_settling_time() / (s.m / s.c)) == pytest.approx(4.0 / np.log(50.0), rel=RTOL_ROUNDING)
+    assert s.envelope_settling_time() == pytest.approx(13.69, abs=5e-3)  # the docstring's example, 4 digits
 
 
 def test_underdamped_settling_time_against_the_decay_of_numerically_found_peaks():
@@ -184,7 +184,7 @@ def test_underdamped_settling_time_against_the_decay_of_numerically_found_peaks(
     assert -slope == pytest.approx(c / (2 * m), rel=1e-9)
     # envelope time: where the fitted envelope, normalised to its size, reaches tol
     t_env = np.log(1.0 / tol) / -slope
-    assert Suspension(m, c, k).settling_time(tol) == pytest.approx(t_env, rel=1e-9)
+    assert Suspension(m, c, k).envelope_settling_time(tol) == pytest.approx(t_env, rel=1e-9)
 
 
 def _unit_release(m, c, k, t):
@@ -208,21 +208,21 @@ def test_monotone_settling_time_solves_the_free_response_equation(zeta, tol):
     # the package bisects 60 times; brentq converges to 1e-15: both are exact
     # to rounding, the tolerance allows for the exp/roots round-off of a few
     # units of 1e-13
-    assert s.settling_time(tol) == pytest.approx(expected, rel=1e-11)
+    assert s.envelope_settling_time(tol) == pytest.approx(expected, rel=1e-11)
 
 
 def test_critical_settling_time_is_5_83_over_sigma_at_two_percent():
     s = Suspension(3.5, 2.0 * np.sqrt(17.5), 5.0)
     x = brentq(lambda x: (1 + x) * np.exp(-x) - 0.02, 1.0, 20.0, xtol=1e-15)
-    assert s.settling_time() * s.sigma == pytest.approx(x, rel=1e-12)  # bisection and brentq, both to rounding
+    assert s.envelope_settling_time() * s.sigma == pytest.approx(x, rel=1e-12)  # bisection and brentq, both to rounding
     assert x == pytest.approx(5.83, abs=5e-3)  # the docstring's three digits
 
 
 def test_settling_time_is_continuous_across_critical_damping_from_above():
     m, k = 3.5, 5.0
     cc = 2.0 * np.sqrt(k * m)
-    crit = Suspension(m, cc, k).settling_time()
-    near = Suspension(m, (1 + 1e-9) * cc, k).settling_time()
+    crit = Suspension(m, cc, k).envelope_settling_time()
+    near = Suspension(m, (1 + 1e-9) * cc, k).envelope_settling_time()
     # the free response depends on the damping through sigma and
     # q = omega0^2 (zeta^2 - 1) only, and analytically in q (cosh(r t) and
     # sinh(r t) / r are even in r), so t_s moves by O(zeta - 1) = 1e-9 of
@@ -237,19 +237,19 @@ def test_heavily_overdamped_settling_time_tends_to_the_slow_exponential():
     slow = np.sort(np.abs(np.roots([m, c, k])))[0]
     # u -> e^{-l1 t} (1 + l1 / (l2 - l1)), so t_s = [ln(1/tol) + ln(1 + l1/(l2 - l1))] / l1:
     # the relative excess over ln(1/tol) / l1 is about (l1 / l2) / ln 50 = 6e-10 at zeta = 1e4
-    assert s.settling_time() == pytest.approx(np.log(50.0) / slow, rel=1e-8)
+    assert s.envelope_settling_time() == pytest.approx(np.log(50.0) / slow, rel=1e-8)
 
 
 def test_settling_time_is_infinite_without_damping_and_vectorised_over_regimes():
     m, k = 3.5, 5.0
     cc = 2.0 * np.sqrt(k * m)
     grid = Suspension(m, np.array([0.0, 2.0, cc, 3.0 * cc]), k)
-    ts = grid.settling_time()
+    ts = grid.envelope_settling_time()
     assert ts.shape == (4,)
     assert ts[0] == np.inf
     for i, c in enumerate([2.0, cc, 3.0 * cc]):
-        assert ts[i + 1] == Suspension(m, c, k).settling_time()  # the same arithmetic, bit for bit
-    assert Suspension(m, 0.0, k).settling_time() == np.inf
+        assert ts[i + 1] == Suspension(m, c, k).envelope_settling_time()  # the same arithmetic, bit for bit
+    assert Suspension(m, 0.0, k).envelope_settling_time() == np.inf
 
 
 def test_damped_period_is_two_pi_over_omega_d_and_inf_without_oscillation(regime_grid):
@@ -261,7 +261,7 @@ def test_damped_period_is_two_pi_over_omega_d_and_inf_without_oscillation(regime
 
 
 def test_rates_are_sigma_discriminant_and_omega0_squared(regime_grid):
-    sigma, q, w2 = regime_grid.rates()
+    sigma, q, w2 = regime_grid.rates
     np.testing.assert_allclose(sigma, regime_grid.sigma, rtol=0)
     np.testing.assert_allclose(q, regime_grid.discriminant, rtol=0)
     # omega0^2 (zeta^2 - 1), the textbook form of the discriminant: equal to rounding

@@ -206,7 +206,7 @@ def test_keep_returns_only_the_named_states(method):
 def test_rk4_takes_any_number_of_states_and_refuses_an_unstable_step():
     system, signal, _, x0, _, _ = PROBLEMS["two masses, sinusoids"]
     problem = Problem(system, signal, signal, "input", "value")
-    h_limit = 2.785 / np.abs(system.eigenvalues()).max()
+    h_limit = 2.785 / np.abs(system.eigenvalues).max()
     with pytest.raises(ValueError, match="stability limit"):
         METHODS["rk4"](problem, np.arange(0.0, 1.0, 1.01 * h_limit), x0, system.states)
 
@@ -227,7 +227,7 @@ def test_the_analytic_method_refuses_more_than_one_degree_of_freedom():
 
 def test_frequency_response_equals_the_closed_form_transmissibility():
     w = np.linspace(0.0, 60.0, 31)
-    m, c, k = (x[..., None] for x in TRUNK_GRID.coefficients())
+    m, c, k = (x[..., None] for x in TRUNK_GRID.parameters())
     textbook = (k + 1j * c * w) / (k - m * w * w + 1j * c * w)
     got = TRUNK_GRID.system("trunk").frequency_response(w, "absolute_acceleration")
     np.testing.assert_allclose(got, textbook, rtol=1e-13)

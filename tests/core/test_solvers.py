@@ -220,7 +220,7 @@ def test_undamped_resonance_gives_the_secular_term():
     # u'' + u = sum_n (b_n / m) sin(n t), u(0) = 0, u'(0) = 1, by hand:
     # n = 1 resonates: (b_1 / 2m)(sin t - t cos t); each n > 1 contributes
     # (b_n / m)(sin n t - n sin t) / (1 - n^2); the initial velocity adds sin t
-    b = F.coefficients
+    b = F.harmonic_amplitudes
     u_ref = np.sin(t) + b[0] / (2 * m) * (np.sin(t) - t * np.cos(t))
     v_ref = np.cos(t) + b[0] / (2 * m) * t * np.sin(t)
     for n, bn in zip((3.0, 5.0), b[1:]):
@@ -420,7 +420,7 @@ def test_a_step_too_coarse_for_the_harmonics_warns():
     # a light, stiff pack at a coarse step: stable (h omega0 = 0.95), but the 99 rad/s harmonic takes
     # 9.9 rad per step
     for c in (0.02, 2.0, 4.0):
-        with pytest.warns(ResolutionWarning, match=r"h = 0.1 is too coarse .* off by up to"):
+        with pytest.warns(ResolutionWarning, match=r"h = 0.1 s does not resolve the input.s harmonics .* off by up to"):
             simulate(Suspension(0.5, c, 45.0), time_grid(10.0, 0.1))
 
 

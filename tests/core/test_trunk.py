@@ -134,3 +134,26 @@ def test_speed_law_spread_is_propagated():
 def test_step_frequency_bad_input(kwargs, words):
     with pytest.raises(ValueError, match=words):
         step_frequency(**kwargs)
+
+
+# -- the sample rate -----------------------------------------------------------------------------
+
+def test_sample_rate_is_the_nominal_rate_of_times_built_from_it():
+    # arange(n) / fs: (n - 1) / (t[-1] - t[0]) misses 30 Hz by a rounding error at n = 1001
+    t = np.arange(1001) / 30.0
+    assert (t.size - 1) / (t[-1] - t[0]) != 30.0
+    assert SampledTrunk(t, np.zeros(t.size), kind="acceleration").sample_rate == 30.0
+    for fs in (50.0, 100.0, 128.0, 102.4):
+        t = np.arange(30001) / fs
+        assert SampledTrunk(t, np.zeros(t.size), kind="acceleration").sample_rate == fs
+
+
+def test_a_rate_that_is_no_short_number_is_kept_as_computed():
+    # 1 / 0.013 s = 76.923... Hz has no six-digit neighbour within 1e-9: it stays (n - 1) / span
+    t = np.arange(0, 1001) * 0.013
+    rate = (t.size - 1) / (t[-1] - t[0])
+    assert SampledTrunk(t, np.zeros(t.size), kind="acceleration").sample_rate == rate
+    # and a rate 1e-6 off a round number is a real rate, not rounding: kept
+    t = np.arange(101) / (50.0 * (1 + 1e-6))
+    trunk = SampledTrunk(t, np.zeros(t.size), kind="acceleration")
+    assert trunk.sample_rate == pytest.approx(50.0 * (1 + 1e-6), rel=1e-12) and trunk.sample_rate != 50.0

@@ -272,7 +272,7 @@ def test_markdown_shows_the_computed_verdicts(claims):
     (dict(tol=1.5), "`tol`"),
     (dict(v0=np.nan), "`v0`"),
     (dict(h=10.0), "`h` must be at most"),
-    (dict(h=0.5), "`h` must resolve the series' highest harmonic"),
+    (dict(h=0.5), "`h` must resolve the series' harmonics on the audited designs"),
     (dict(effect=0.0), "`effect`"),
 ])
 def test_settings_reject_bad_values(kwargs, message):

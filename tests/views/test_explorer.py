@@ -1,18 +1,20 @@
 """The explorer's update logic, checked by calling it with values and reading what it would draw."""
 import io
 import math
+import warnings
 
 import numpy as np
 import pytest
 
 from backpack import SquareWave, Suspension, paper, simulate, time_grid
-from backpack import METHODS
+from backpack import METHODS, ResolutionWarning
+from backpack.core.solvers import rk4
 from backpack.views.explorer import (DEFAULTS, DRIVE_METHODS, DRIVES, HARMONICS_RANGE, LABELS,
                                      LOG_SLIDER_RANGES, MAP_C, MAP_K, MAP_RESONANCES, PARTS, RECORD_STEP,
                                      SERIES, SLIDER_RANGES, STEPS, Explorer, check_method, controls,
-                                     design_map, format_readout, highest_harmonic, step_resolves,
+                                     design_map, format_readout, highest_harmonic,
                                      sticky_limits, view_data)
-from backpack.analysis.metrics import settling_time, steady_state, steady_state_peaks
+from backpack.analysis.metrics import measured_settling_time, steady_state, steady_state_peaks
 from backpack.analysis import metrics
 
 PAPER_T = time_grid(40.0, 0.02)  # the paper's run: 40 s at h = 0.02
@@ -87,17 +89,17 @@ def test_readout_is_suspensions_properties():
     r = view_data(m=m, c=c, k=k).readout
     s = Suspension(m, c, k)
     assert (r["zeta"], r["regime"], r["omega0"], r["omega_d"]) == (s.zeta, s.regime, s.omega0, s.omega_d)
-    assert r["settling_time"] == s.settling_time()
+    assert r["envelope_settling_time"] == s.envelope_settling_time()
     # textbook values, computed here by hand (rounding only: 1e-12 relative)
     assert r["zeta"] == pytest.approx(c / (2 * math.sqrt(k * m)), rel=1e-12)
     assert r["omega0"] == pytest.approx(math.sqrt(k / m), rel=1e-12)
     assert r["omega_d"] == pytest.approx(math.sqrt(k / m - (c / (2 * m)) ** 2), rel=1e-12)
     assert r["damped_period"] == pytest.approx(2 * math.pi / r["omega_d"], rel=1e-12)
     # underdamped 2 % envelope: exp(-c t / 2m) = 0.02
-    assert r["settling_time"] == pytest.approx(2 * m * math.log(50) / c, rel=1e-12)
+    assert r["envelope_settling_time"] == pytest.approx(2 * m * math.log(50) / c, rel=1e-12)
     peaks = steady_state_peaks(s, SquareWave(1.0, DEFAULTS["harmonics"])).as_dict()
     assert r["steady_state_peaks"] == {name: float(value) for name, value in peaks.items()}
-    assert r["transient_settling_time"] == settling_time(PAPER_T, view_data(m=m, c=c, k=k).series["u"]["transient"])
+    assert r["transient_settling_time"] == measured_settling_time(PAPER_T, view_data(m=m, c=c, k=k).series["u"]["transient"])
 
 
 def test_peaks_match_the_drawn_steady_state():
@@ -113,17 +115,17 @@ def test_peaks_match_the_drawn_steady_state():
 
 def test_simulated_transient_settles_near_the_envelope_time():
     # the measured 2 % time of an underdamped transient lies within about one
-    # damped period of the envelope time (backpack.metrics.settling_time notes)
+    # damped period of the envelope time (backpack.metrics.measured_settling_time notes)
     for k in (2.0, 5.0, 12.0, 20.0):
         r = view_data(k=k).readout
-        assert abs(r["transient_settling_time"] - r["settling_time"]) < r["damped_period"]
+        assert abs(r["transient_settling_time"] - r["envelope_settling_time"]) < r["damped_period"]
 
 
 def test_undamped_pack_has_no_steady_state():
     view = view_data(c=0.0)
     r = view.readout
     assert all(view.series[q][part] is None for q in SERIES for part in ("steady", "transient"))
-    assert r["settling_time"] == math.inf and math.isnan(r["transient_settling_time"])
+    assert r["envelope_settling_time"] == math.inf and math.isnan(r["transient_settling_time"])
     assert r["steady_state_peaks"] is None
     assert "never settles" in format_readout(r)
 
@@ -175,7 +177,7 @@ def test_lines_show_the_view(explorer):
             x, y = explorer.lines[q][part].get_data()
             assert np.array_equal(x, view.t) and np.array_equal(y, view.series[q][part])
         x, _ = explorer.lines[q]["settling"].get_data()
-        assert list(x) == [view.readout["settling_time"]] * 2
+        assert list(x) == [view.readout["envelope_settling_time"]] * 2
     # the map has k across and c up, as the stability notebook's
     assert list(explorer.map_marker.get_data()[0]) == [DEFAULTS["k"]]
     assert list(explorer.map_marker.get_data()[1]) == [DEFAULTS["c"]]
@@ -384,6 +386,14 @@ def test_a_method_that_does_not_fit_is_refused_by_name():
         controls("sine", "rk4")
 
 
+def test_the_former_readout_key_warns_and_reads_the_envelope_time():
+    r = view_data().readout
+    with pytest.warns(DeprecationWarning, match="'envelope_settling_time'"):
+        assert r["settling_time"] == r["envelope_settling_time"]
+    with pytest.raises(KeyError):
+        r["no such key"]
+
+
 # -- the step warning ---------------------------------------------------------------------------
 def test_step_warning_where_the_step_does_not_resolve_the_force():
     # the design at the sliders' ends: m = 0.5 kg, k = 45 N/m, h = 0.1 s, 50 harmonics (99 rad/s)
@@ -392,7 +402,16 @@ def test_step_warning_where_the_step_does_not_resolve_the_force():
     text = format_readout(coarse)
     warning = text.splitlines()[-1]
     assert warning.startswith("step warning   h = 0.1 s does not resolve the force: its highest harmonic, 99 rad/s")
-    assert f"h <= pi / omega = {math.pi / 99:.3g} s" in warning
+    # the core's own words and number: RK4's steady error on this design, as `simulate` would warn
+    error = rk4.resolution_error(Suspension(0.5, 2.0, 45.0).system("force"), 0.1, SquareWave(1.0, 50).sinusoids())
+    assert coarse["rk4_steady_error"] == error > rk4.RESOLUTION_TOL
+    assert f"off by up to {100 * error:.2g} % (more than {100 * rk4.RESOLUTION_TOL:g} %)" in warning
+    # one message: the package's ResolutionWarning is not raised on top of the readout's line
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ResolutionWarning)
+        view_data(m=0.5, k=45.0, h=0.1, harmonics=50)
+    with pytest.warns(ResolutionWarning):  # while simulate itself, on the same run, does warn
+        simulate(Suspension(0.5, 2.0, 45.0), time_grid(40.0, 0.1), SquareWave(1.0, 50))
     # the paper's design and step: resolved, no warning
     assert view_data().readout["step_resolves_forcing"] is True and "warning" not in format_readout(view_data().readout)
     # the other methods choose their own steps: nothing to warn about
@@ -401,19 +420,19 @@ def test_step_warning_where_the_step_does_not_resolve_the_force():
 
 def test_the_warning_marks_where_rk4_departs_from_the_closed_form():
     # independent answer: the closed form of the same series ("analytic"). Where the criterion
-    # h omega_N <= pi holds, RK4 is within 1e-4 of the peak and its settling time is the closed
+    # (RK4's steady error at most 0.1 %) holds, RK4 is within 1e-4 of the peak and its settling time is the closed
     # form's; at h = 0.1 s the same design's measured settling time is off by many seconds
     def run(h, m=0.5, k=45.0):
         t, s, f = time_grid(40.0, h), Suspension(m, 2.0, k), SquareWave(1.0, 50)
         u_ss, _ = steady_state(s, t, f)
         rk4, closed = simulate(s, t, f, method="rk4").u, simulate(s, t, f, method="analytic").u
         return (np.abs(rk4 - closed).max() / np.abs(closed).max(),
-                settling_time(t, rk4 - u_ss), settling_time(t, closed - u_ss))
+                measured_settling_time(t, rk4 - u_ss), measured_settling_time(t, closed - u_ss))
     for h in (0.005, 0.01, 0.02):
-        assert step_resolves(h, highest_harmonic(50))
+        assert view_data(m=0.5, k=45.0, h=h).readout["step_resolves_forcing"]
         error, ts_rk4, ts_closed = run(h)
         assert error < 1e-4 and ts_rk4 == pytest.approx(ts_closed, abs=h)
-    assert not step_resolves(0.1, highest_harmonic(50))
+    assert view_data(m=0.5, k=45.0, h=0.1).readout["step_resolves_forcing"] is False
     error, ts_rk4, ts_closed = run(0.1)
     assert error > 1e-2 and ts_rk4 > 10 * ts_closed
 
