@@ -329,7 +329,7 @@ class SampledTrunk(TrunkMotion):
         return nominal if abs(nominal - rate) <= RATE_RTOL * rate else rate
 
     def acceleration_pieces(self, t0: float, t1: float) -> tuple:
-        """The spline of y'' on the samples' intervals: breaks (pieces,) and coefficients (pieces, 4), s^0 first.
+        """The spline of y'' on the samples' intervals: breaks (pieces,) and polynomials (pieces, 4), s^0 first.
 
         The intervals are those that meet [t0, t1].
         """

@@ -21,9 +21,10 @@ What a method needs of the input it declares as a capability
 * ``"sinusoids"``: ``sinusoids() -> (omega, phase, amplitude)``, the input
   being sum amplitude sin(omega t + phase) (a truncated `SquareWave`, a
   `HarmonicTrunk`'s acceleration);
-* ``"pieces"``: ``pieces(t0, t1) -> (breaks, coefficients)``, the input being
-  a polynomial in the time since the last break on each piece (the exact
-  `SquareWave`, degree 0; a `SampledTrunk`'s cubic spline, degree 3).
+* ``"pieces"``: ``pieces(t0, t1) -> (breaks, polynomials)``, the input being
+  a polynomial in the time s since the last break on each piece, given by
+  its power-series terms (shape (pieces, degree + 1), s^0 first): the exact
+  `SquareWave`, degree 0; a `SampledTrunk`'s cubic spline, degree 3.
 
 Every input has ``__call__(t)``; one that jumps states ``jumps(t0, t1)``.
 `Problem.require` raises with a message that names the caller's own argument
