@@ -67,7 +67,7 @@ from reference_rk4 import reference_rk4  # noqa: E402
 
 from backpack import PAPER_FORCE, Response, SquareWave, Suspension, simulate  # noqa: E402
 from backpack.analysis.metrics import (QUANTITIES, design_metrics, periodic_start, response_peaks,
-                                       settling_time, steady_state)
+                                       measured_settling_time, steady_state)
 
 MASS = 3.5
 H = 0.02
@@ -184,7 +184,7 @@ def sweep_grid(n_c, n_k):
 def scipy_one(c, k, t):
     """One design with solve_ivp (RK45, rtol 1e-8); the force is the paper's series, one dot product a call."""
     n = PAPER_FORCE.harmonic_numbers
-    b = PAPER_FORCE.coefficients
+    b = PAPER_FORCE.harmonic_amplitudes
 
     def rhs(tt, z):
         return (z[1], (b @ np.sin(n * tt) - c * z[1] - k * z[0]) / MASS)
@@ -266,7 +266,7 @@ def trajectory_metrics(susp_c, susp_k, horizon):
     run = simulate(s, t, force=force)
     u_p, v_p = periodic_start(s)
     orbit = simulate(s, t, force=force, u0=u_p, v0=v_p, keep=("u",))
-    ts = settling_time(t, run.u - orbit.u)
+    ts = measured_settling_time(t, run.u - orbit.u)
     i0 = int(np.searchsorted(t, t[-1] - P))
     last = Response(t[i0:], run.u[:, i0:], run.v[:, i0:], s, force, "rk4")
     peaks = response_peaks(last)
@@ -283,7 +283,7 @@ def metrics_case(rows, sample, groups):
     idx = np.sort(rng.choice(grid.size, sample, replace=False))
     ci, ki = np.unravel_index(idx, grid.shape)
     cs, ks = c[ci], k[ki]
-    fast = {q: getattr(dm, q).ravel()[idx] for q in ("settling_time",) + QUANTITIES}
+    fast = {q: getattr(dm, q).ravel()[idx] for q in ("envelope_settling_time",) + QUANTITIES}
 
     # exactness: the closed-form peaks against the closed-form steady state
     # sampled densely (2^15 points a period); sampling can only under-read a
@@ -303,7 +303,7 @@ def metrics_case(rows, sample, groups):
     # the comparison: full RK4 trajectories, designs grouped by how long their
     # transient takes to fall to 1e-4 so that none is integrated far longer
     # than it needs
-    horizon = fast["settling_time"] * np.log(1e4) / np.log(50)
+    horizon = fast["envelope_settling_time"] * np.log(1e4) / np.log(50)
     order = np.argsort(horizon)
     def reference():
         ref_ts = np.empty(sample)
@@ -314,7 +314,7 @@ def metrics_case(rows, sample, groups):
 
     fast_time, ref_time, dm_again, (ref_ts, ref_pk) = paired_median_times(lambda: design_metrics(grid), reference,
                                                                           repeats=3)
-    require(all(np.array_equal(getattr(dm_again, q), getattr(dm, q)) for q in ("settling_time",) + QUANTITIES),
+    require(all(np.array_equal(getattr(dm_again, q), getattr(dm, q)) for q in ("envelope_settling_time",) + QUANTITIES),
             "metrics sweep: two runs of design_metrics differ")
 
     # RK4 at h = 0.02 does not land on the square wave's jumps at j pi: it
@@ -328,11 +328,11 @@ def metrics_case(rows, sample, groups):
         worst_pk = max(worst_pk, rel.max())
         require(rel.max() <= 0.10, f"metrics sweep: {q} peaks differ from the RK4 reference by {rel.max():.3g} > 10 %")
     # a settling time read off a sampled signal and the closed-form envelope
-    # time agree to within about one damped period (metrics.settling_time);
+    # time agree to within about one damped period (metrics.measured_settling_time);
     # the sample happens to be all underdamped or it is checked only there
     under = s.regime == "underdamped"
     period = 2 * np.pi / np.where(under, s.omega_d, 1.0)
-    gap = np.abs(ref_ts - fast["settling_time"])[under] / period[under]
+    gap = np.abs(ref_ts - fast["envelope_settling_time"])[under] / period[under]
     require(gap.size == 0 or gap.max() <= 1.0,
             f"metrics sweep: settling time off the RK4 reference by {gap.max():.3g} damped periods > 1")
 

@@ -49,7 +49,7 @@ def _absolute_gain(suspension, frequency):
             "the response grows without bound and has no steady state; add damping or change the frequency"
         )
     # x'' / y'' = X / Y: the pack's acceleration per unit trunk acceleration
-    return system.frequency_response(w, "absolute_acceleration"), w, s.coefficients()[0][expand]
+    return system.frequency_response(w, "absolute_acceleration"), w, s.parameters()[0][expand]
 
 
 def transmissibility(suspension, frequency):

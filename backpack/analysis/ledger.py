@@ -209,7 +209,7 @@ def run_condition(body: Suspension, t, acceleration, m, c, k, settle: float = 5.
     seconds at both ends of the record (the start-up, and the wrap-around of
     the record taken as one period). Steps of RK4: `substeps` per sample interval.
     """
-    M, c_leg, k_leg = (float(x) for x in body.coefficients())
+    M, c_leg, k_leg = (float(x) for x in body.parameters())
     cal = calibrate(body, t, acceleration, band)
     a = cal.measured
     w = cal.gait.acceleration(cal.t)
@@ -373,7 +373,7 @@ def score_ledger(rows, body: Suspension, record: Record, zetas, k_grid, settle: 
     """
     zetas = np.asarray(zetas, float)
     k_grid = np.asarray(k_grid, float)
-    M = float(body.coefficients()[0])
+    M = float(body.parameters()[0])
     out = LedgerScores()
     for row in rows:
         reason = row.why_not_scored
