@@ -1,0 +1,379 @@
+"""How long a walk: the fit run directly on short, independent windows of recorded walking.
+
+The accuracy of `identify_time` on a record of T seconds is measured, not
+extrapolated: each walking bout is cut into windows that share no sample,
+each window drives the independent experiment (`truth`: a continuous-time
+simulation of the pack, then two imperfect sensors), and `identify_time`
+fits the record the sensors give. Every run draws the errors a real
+experiment has (`ExperimentErrors`: the pack sensor's gain relative to the
+trunk's, a skew between the sensors, the scale's error in the declared mass,
+white noise at a stated SNR, biases, quantisation).
+
+A window is `margin` seconds longer than its record at each end: the
+experiment simulates those seconds and leaves them out of the record (the
+resampling's wrap-around and the sensors' delay stay outside), and they are
+not shared with any other window either.
+
+The shortest record is the function's own: `identify_time` refuses a record
+of fewer than `MIN_PERIODS` periods of the trunk's dominant frequency, which
+it estimates from the record itself, so the shortest accepted duration
+depends on the windows (`duration_range` finds it with the same check).
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from ... import _validation as check
+from . import truth
+from .output_error import identify_time
+from .result import IdentificationWarning
+from .spectra import transfer_function
+
+#: seconds simulated before and after each record (`truth.record`'s own default)
+MARGIN = 2.0
+
+
+@dataclass(frozen=True)
+class ExperimentErrors:
+    """What a real recording gets wrong, drawn afresh for each run.
+
+    Attributes
+    ----------
+    gain_error : float
+        The pack sensor's gain relative to the trunk's is drawn uniformly
+        within 1 +- `gain_error`.
+    skew_max : float
+        The pack sensor's skew behind the trunk's is drawn uniformly within
+        +- `skew_max`, s.
+    mass_sd_rel : float
+        Relative standard deviation of the declared mass (the scale); the
+        declared mass is drawn from it and declared with that uncertainty.
+    bias_trunk, bias_pack : float
+        Constant biases of the two sensors, m/s^2.
+    lsb : float
+        Quantisation step of both sensors, m/s^2 (0: none).
+    """
+
+    gain_error: float = 0.0
+    skew_max: float = 0.0
+    mass_sd_rel: float = 0.0
+    bias_trunk: float = 0.0
+    bias_pack: float = 0.0
+    lsb: float = 0.0
+
+    def __post_init__(self):
+        check.nonnegative("gain_error", self.gain_error)
+        if self.gain_error >= 1.0:
+            raise ValueError(f"`gain_error` = {self.gain_error!r} must be below 1 (a gain of 1 +- it stays positive)")
+        check.nonnegative("skew_max", self.skew_max)
+        check.nonnegative("mass_sd_rel", self.mass_sd_rel)
+        if self.mass_sd_rel >= 0.5:
+            raise ValueError(f"`mass_sd_rel` = {self.mass_sd_rel!r} must be below 0.5 (a declared mass stays positive)")
+        check.single("bias_trunk", self.bias_trunk)
+        check.single("bias_pack", self.bias_pack)
+        check.nonnegative("lsb", self.lsb)
+
+    def record(self, motion, fs, n_samples, m, snr, rng, *, margin=MARGIN) -> ImperfectRecord:
+        """The two sensors' record of a `truth.pack_motion`, with this run's errors drawn from `rng`.
+
+        Parameters
+        ----------
+        motion : tuple
+            ``truth.pack_motion(samples, fs, m, c, k)`` of the window.
+        fs : float
+            Sampling rate of the window, Hz.
+        n_samples : int
+            Samples of the window (margins included).
+        m : float
+            The pack's true mass, kg.
+        snr : float
+            Signal-to-noise ratio of each sensor, dB.
+        rng : numpy.random.Generator
+            Draws, in this order, the gain, the skew, the noise's seed and the declared mass.
+        margin : float
+            Seconds left out of the record at each end.
+
+        Returns
+        -------
+        ImperfectRecord
+        """
+        gain = 1.0 + rng.uniform(-self.gain_error, self.gain_error)
+        skew = rng.uniform(-self.skew_max, self.skew_max)
+        experiment = truth.record(motion, fs, n_samples, seed=int(rng.integers(2**31)), margin=margin,
+                                  trunk_sensor=truth.Sensor(bias=self.bias_trunk, snr=snr, lsb=self.lsb),
+                                  pack_sensor=truth.Sensor(bias=self.bias_pack, snr=snr, lsb=self.lsb,
+                                                           gain=gain, delay=skew))
+        m_declared = float(m) * (1.0 + rng.normal(0.0, self.mass_sd_rel))
+        return ImperfectRecord(experiment, float(gain), float(skew), m_declared, self.mass_sd_rel * m_declared)
+
+
+@dataclass(frozen=True, eq=False)
+class ImperfectRecord:
+    """One simulated recording and the errors it was made with.
+
+    Attributes
+    ----------
+    experiment : truth.Experiment
+        The two sensors' samples.
+    gain : float
+        The pack sensor's true gain relative to the trunk's.
+    skew : float
+        The pack sensor's true skew, s.
+    m_declared : float
+        The mass the user declares, kg.
+    mass_sd : float
+        Its declared standard deviation, kg.
+    """
+
+    experiment: truth.Experiment
+    gain: float
+    skew: float
+    m_declared: float
+    mass_sd: float
+
+    def fit(self, **kwargs):
+        """`identify_time` on this record with the declared mass (its warnings silenced), an `Identification`."""
+        exp = self.experiment
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", IdentificationWarning)
+            return identify_time(exp.trunk, exp.pack, exp.fs, self.m_declared, mass_sd=self.mass_sd, **kwargs)
+
+
+@dataclass(frozen=True, eq=False)
+class Runs:
+    """The fits of one design at one SNR on records of one duration.
+
+    Attributes
+    ----------
+    duration : float
+        Length of each record, s.
+    n_windows : int
+        Independent windows of the walking bouts the records came from.
+    f_n_error, zeta_error, k_error : ndarray, shape (n_runs,)
+        |estimate / true - 1| of each run.
+    k_half_width : ndarray, shape (n_runs,)
+        Upper end of k's 95 % interval over the estimate, minus 1 (the mass's uncertainty included).
+    covers_f_n, covers_zeta, covers_k : ndarray of bool, shape (n_runs,)
+        Whether each run's 95 % interval covers the truth.
+    flagged : ndarray of bool, shape (n_runs,)
+        Whether the cubic-spring check flagged the (linear) pack.
+    """
+
+    duration: float
+    n_windows: int
+    f_n_error: np.ndarray
+    zeta_error: np.ndarray
+    k_error: np.ndarray
+    k_half_width: np.ndarray
+    covers_f_n: np.ndarray
+    covers_zeta: np.ndarray
+    covers_k: np.ndarray
+    flagged: np.ndarray
+
+    @property
+    def n_runs(self) -> int:
+        return int(self.k_error.size)
+
+    @property
+    def median_k_half_width(self) -> float:
+        return float(np.median(self.k_half_width))
+
+    @property
+    def k_coverage(self) -> float:
+        return float(np.mean(self.covers_k))
+
+
+def record_samples(duration, fs, margin=MARGIN) -> tuple[int, int]:
+    """(samples of the record, samples of each margin) for a record of `duration` s at `fs` Hz.
+
+    The margin is rounded to whole samples as `truth.record` rounds it; the window holds
+    the record and two margins.
+    """
+    duration = float(check.positive("duration", check.single("duration", duration)))
+    fs = float(check.positive("fs", check.single("fs", fs)))
+    cut = int(round(float(check.nonnegative("margin", check.single("margin", margin))) * fs))
+    return int(round(duration * fs)), cut
+
+
+def independent_windows(bouts, fs, duration, margin=MARGIN) -> list[np.ndarray]:
+    """Windows of `duration` + 2 `margin` s that share no sample, from the start of every bout long enough.
+
+    Parameters
+    ----------
+    bouts : sequence of array_like
+        The trunk's acceleration in each walking bout, m/s^2, sampled at `fs`.
+    fs : float
+        Sampling rate, Hz.
+    duration : float
+        Length of each record, s (the window adds `margin` at each end).
+    margin : float
+        Seconds simulated before and after each record.
+
+    Returns
+    -------
+    list of ndarray
+        Possibly empty, when no bout is long enough.
+    """
+    n_record, cut = record_samples(duration, fs, margin)
+    n_window = n_record + 2 * cut
+    out = []
+    for i, bout in enumerate(bouts):
+        a = check.samples(f"bouts[{i}]", bout)
+        out.extend(a[start:start + n_window] for start in range(0, a.size - n_window + 1, n_window))
+    return out
+
+
+def duration_range(bouts, fs, margin=MARGIN, resolution=0.1) -> tuple[float, float]:
+    """(shortest, longest) record length, s, that the bouts' windows give and `identify_time` accepts.
+
+    The longest is the longest bout less its two margins. The shortest is
+    the first multiple of `resolution` at which every window of every bout
+    long enough passes the records' check `identify_time` makes (at least
+    `MIN_PERIODS` periods of the dominant frequency, which `transfer_function`
+    shares), checked on the part of each window that is recorded.
+
+    Raises
+    ------
+    ValueError
+        If no bout is longer than its margins, or no duration up to the longest is accepted.
+    """
+    fs = float(check.positive("fs", check.single("fs", fs)))
+    resolution = float(check.positive("resolution", check.single("resolution", resolution)))
+    lengths = [check.samples(f"bouts[{i}]", b).size for i, b in enumerate(bouts)]
+    cut = record_samples(1.0, fs, margin)[1]
+    if not lengths or max(lengths) <= 2 * cut:
+        raise ValueError(f"no bout is longer than its two margins of {margin!r} s ({cut} samples each at {fs:g} Hz); "
+                         f"bout lengths: {lengths} samples")
+    longest = (max(lengths) - 2 * cut) / fs
+    for step in range(1, int(math.floor(longest / resolution + 1e-9)) + 1):
+        duration = step * resolution
+        n_record = record_samples(duration, fs, margin)[0]
+        recorded = [w[cut:cut + n_record] for w in independent_windows(bouts, fs, duration, margin)]
+        if recorded and all(_accepted(x, fs) for x in recorded):
+            return duration, longest
+    raise ValueError(f"`identify_time` accepts no record of up to {longest:.3g} s from these bouts "
+                     f"(windows with {margin!r} s margins)")
+
+
+def _accepted(x, fs) -> bool:
+    try:
+        transfer_function(x, x, fs)
+    except ValueError:
+        return False
+    return True
+
+
+def evenly_spaced_durations(bouts, fs, count, margin=MARGIN, resolution=0.1) -> list[float]:
+    """`count` record lengths, s, evenly spaced from the shortest accepted to the longest (`duration_range`).
+
+    The inner ones are rounded to `resolution`; with `count` 1, only the shortest.
+    """
+    count = check.positive_int("count", count)
+    shortest, longest = duration_range(bouts, fs, margin, resolution)
+    if count == 1:
+        return [shortest]
+    inner = [round(float(t) / resolution) * resolution for t in np.linspace(shortest, longest, count)[1:-1]]
+    return [shortest, *inner, longest]
+
+
+def fit_runs(design, windows, fs, snr_levels, seeds, errors: ExperimentErrors, *, duration=None,
+             margin=MARGIN, entropy=()) -> dict[float, Runs]:
+    """`identify_time` on `seeds` records of each window at each SNR: {snr: Runs}.
+
+    The pack's motion on a window (`truth.pack_motion`) is simulated once and
+    recorded with each seed's sensor errors (`ExperimentErrors.record`).
+
+    Parameters
+    ----------
+    design : Suspension
+        The true pack (one design).
+    windows : sequence of ndarray
+        Trunk accelerations, m/s^2, each a record plus its margins (`independent_windows`).
+    fs : float
+        Sampling rate, Hz.
+    snr_levels : sequence of float
+        Signal-to-noise ratios of the sensors, dB.
+    seeds : int
+        Records per window and SNR.
+    errors : ExperimentErrors
+    duration : float, optional
+        The records' length, s (default: the first window's, less its margins); stored in the result.
+    margin : float
+        Seconds left out at each end of a window.
+    entropy : tuple of int
+        Leading entropy of every run's seed sequence (to tell studies and designs apart);
+        each run appends the index of its SNR, its window and its seed. NumPy's seed
+        sequences ignore trailing zeros: a run whose sequence is s followed by zeros
+        draws what ``default_rng(s)`` draws, which a non-zero second entry avoids.
+
+    Returns
+    -------
+    dict of float to Runs
+    """
+    if not isinstance(errors, ExperimentErrors):
+        raise TypeError(f"`errors` must be an ExperimentErrors, got {type(errors).__name__}")
+    seeds = check.positive_int("seeds", seeds)
+    fs = float(check.positive("fs", check.single("fs", fs)))
+    snr_levels = [float(check.single("snr_levels", s)) for s in snr_levels]
+    windows = [check.samples(f"windows[{j}]", w) for j, w in enumerate(windows)]
+    if not windows or not snr_levels:
+        raise ValueError(f"`windows` and `snr_levels` must not be empty, got {len(windows)} windows and "
+                         f"{len(snr_levels)} SNR levels")
+    if not all(isinstance(e, (int, np.integer)) and not isinstance(e, bool) and e >= 0 for e in entropy):
+        raise ValueError(f"`entropy` must be non-negative integers, got {tuple(entropy)!r}")
+    if duration is None:
+        duration = (windows[0].size - 2 * record_samples(1.0, fs, margin)[1]) / fs
+    m, c, k = (float(v) for v in design.coefficients())
+    f_n, zeta = float(design.natural_frequency), float(design.zeta)
+    rows = {snr: [] for snr in snr_levels}
+    for j, samples in enumerate(windows):
+        motion = truth.pack_motion(samples, fs, m, c, k)
+        for i_snr, snr in enumerate(snr_levels):
+            for i in range(seeds):
+                rng = np.random.default_rng([*entropy, i_snr, j, i])
+                r = errors.record(motion, fs, samples.size, m, snr, rng, margin=margin).fit()
+                rows[snr].append((abs(r.f_n / f_n - 1), abs(r.zeta / zeta - 1), abs(r.k / k - 1),
+                                  r.interval("k")[1] / r.k - 1, r.covers("f_n", f_n), r.covers("zeta", zeta),
+                                  r.covers("k", k), r.nonlinearity.flagged))
+    out = {}
+    for snr, values in rows.items():
+        cols = np.array(values, float).T
+        out[snr] = Runs(float(duration), len(windows), *cols[:4], *(cols[4:] > 0.5))
+    return out
+
+
+def shortest_meeting(durations, half_widths, target) -> float | None:
+    """The shortest duration from which on every evaluated duration meets `target`, or None.
+
+    Parameters
+    ----------
+    durations : sequence of float
+        Record lengths evaluated, s, in increasing order.
+    half_widths : sequence of float
+        The median relative half-width of k's interval at each.
+    target : float
+        The wanted relative half-width.
+
+    Returns
+    -------
+    float or None
+        None when the longest evaluated duration does not meet it: the
+        duration needed is then longer than any evaluated (never extrapolated).
+    """
+    durations = np.asarray(check.positive("durations", durations), float)
+    half_widths = np.asarray(check.finite("half_widths", half_widths), float)
+    target = float(check.positive("target", check.single("target", target)))
+    if durations.ndim != 1 or durations.shape != half_widths.shape or durations.size == 0:
+        raise ValueError(f"`durations` and `half_widths` must be 1-D and of one length, got shapes "
+                         f"{durations.shape} and {half_widths.shape}")
+    if np.any(np.diff(durations) <= 0):
+        raise ValueError(f"`durations` must increase, got {durations.tolist()}")
+    met = half_widths <= target
+    if not met[-1]:
+        return None
+    first = durations.size - int(np.argmin(met[::-1])) if not met.all() else 0
+    return float(durations[first])
