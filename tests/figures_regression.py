@@ -90,6 +90,10 @@ TOLERANCES = {
                                          "record of the independent experiment (lsim, sensor model): " + ROUNDING),
     "identification_traces": Tolerance(2, "a seeded record of the independent experiment and the fitted pack: "
                                        + ROUNDING),
+    "identification_record_length": Tolerance(2, "medians and counts over seeded fits of the independent experiment, each "
+                                              "stopped by a tolerance far inside the 7 digits kept; a "
+                                              "coverage count changes only with a real change of an interval: "
+                                              + ROUNDING),
     "explorer_snapshot": Tolerance(2, "one RK4 run and its closed-form parts: " + ROUNDING),
     "walker_traces": Tolerance(2, "RK4 on the calibrated gait input (a DFT of the recording) from a periodic state "
                               "solved by LAPACK: " + ROUNDING),

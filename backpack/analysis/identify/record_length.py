@@ -231,10 +231,14 @@ def duration_range(bouts, fs, margin=MARGIN, resolution=0.1) -> tuple[float, flo
     """(shortest, longest) record length, s, that the bouts' windows give and `identify_time` accepts.
 
     The longest is the longest bout less its two margins. The shortest is
-    the first multiple of `resolution` at which every window of every bout
-    long enough passes the records' check `identify_time` makes (at least
-    `MIN_PERIODS` periods of the dominant frequency, which `transfer_function`
-    shares), checked on the part of each window that is recorded.
+    the multiple of `resolution` from which on, up to the longest, every
+    window of every bout long enough passes the records' check
+    `identify_time` makes (at least `MIN_PERIODS` periods of the dominant
+    frequency, which `transfer_function` shares), checked on the part of
+    each window that is recorded. The check estimates the dominant
+    frequency from the record, on Welch bins that move with a short record's
+    length, so it can accept a record and refuse a longer one: the shortest
+    is where that stops.
 
     Raises
     ------
@@ -249,12 +253,18 @@ def duration_range(bouts, fs, margin=MARGIN, resolution=0.1) -> tuple[float, flo
         raise ValueError(f"no bout is longer than its two margins of {margin!r} s ({cut} samples each at {fs:g} Hz); "
                          f"bout lengths: {lengths} samples")
     longest = (max(lengths) - 2 * cut) / fs
-    for step in range(1, int(math.floor(longest / resolution + 1e-9)) + 1):
-        duration = step * resolution
+
+    def accepted(duration):
         n_record = record_samples(duration, fs, margin)[0]
         recorded = [w[cut:cut + n_record] for w in independent_windows(bouts, fs, duration, margin)]
-        if recorded and all(_accepted(x, fs) for x in recorded):
-            return duration, longest
+        return bool(recorded) and all(_accepted(x, fs) for x in recorded)
+
+    shortest = longest if accepted(longest) else None
+    step = int(math.floor(longest / resolution + 1e-9))
+    while shortest is not None and step > 0 and accepted(round(step * resolution, 9)):
+        shortest, step = round(step * resolution, 9), step - 1
+    if shortest is not None:
+        return shortest, longest
     raise ValueError(f"`identify_time` accepts no record of up to {longest:.3g} s from these bouts "
                      f"(windows with {margin!r} s margins)")
 
@@ -276,7 +286,7 @@ def evenly_spaced_durations(bouts, fs, count, margin=MARGIN, resolution=0.1) -> 
     shortest, longest = duration_range(bouts, fs, margin, resolution)
     if count == 1:
         return [shortest]
-    inner = [round(float(t) / resolution) * resolution for t in np.linspace(shortest, longest, count)[1:-1]]
+    inner = [round(round(float(t) / resolution) * resolution, 9) for t in np.linspace(shortest, longest, count)[1:-1]]
     return [shortest, *inner, longest]
 
 
