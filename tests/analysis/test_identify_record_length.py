@@ -174,6 +174,9 @@ def test_runs_follow_their_seeds(runs):
     (dict(seeds=0), ValueError, "`seeds` must be a positive integer"),
     (dict(windows=[]), ValueError, "must not be empty"),
     (dict(entropy=(-1,)), ValueError, "`entropy` must be non-negative integers"),
+    (dict(snr_levels=[20.0, 20.0]), ValueError, "must not repeat a level"),
+    (dict(duration=15.0), ValueError, "every window must hold 950 samples"),
+    (dict(windows=[walking_trunk(20.0), walking_trunk(21.0)]), ValueError, "every window must hold 1000 samples"),
 ])
 def test_fit_runs_refuses_bad_input_by_name(kwargs, error, message):
     args = dict(design=Suspension(M, C, K), windows=[walking_trunk(20.0)], fs=FS, snr_levels=[20.0], seeds=1,

@@ -17,7 +17,8 @@ not shared with any other window either.
 The shortest record is the function's own: `identify_time` refuses a record
 of fewer than `MIN_PERIODS` periods of the trunk's dominant frequency, which
 it estimates from the record itself, so the shortest accepted duration
-depends on the windows (`duration_range` finds it with the same check).
+depends on the windows and need not grow steadily with them (`duration_range`
+finds the duration from which on every window passes the same check).
 """
 from __future__ import annotations
 
@@ -311,7 +312,8 @@ def fit_runs(design, windows, fs, snr_levels, seeds, errors: ExperimentErrors, *
         Records per window and SNR.
     errors : ExperimentErrors
     duration : float, optional
-        The records' length, s (default: the first window's, less its margins); stored in the result.
+        The records' length, s (default: the first window's, less its margins); every window
+        must hold it and its margins.
     margin : float
         Seconds left out at each end of a window.
     entropy : tuple of int
@@ -335,8 +337,16 @@ def fit_runs(design, windows, fs, snr_levels, seeds, errors: ExperimentErrors, *
                          f"{len(snr_levels)} SNR levels")
     if not all(isinstance(e, (int, np.integer)) and not isinstance(e, bool) and e >= 0 for e in entropy):
         raise ValueError(f"`entropy` must be non-negative integers, got {tuple(entropy)!r}")
+    if len(set(snr_levels)) < len(snr_levels):
+        raise ValueError(f"`snr_levels` must not repeat a level, got {snr_levels}")
+    cut = record_samples(1.0, fs, margin)[1]
     if duration is None:
-        duration = (windows[0].size - 2 * record_samples(1.0, fs, margin)[1]) / fs
+        duration = (windows[0].size - 2 * cut) / fs
+    n_record, _ = record_samples(duration, fs, margin)
+    n_window = n_record + 2 * cut
+    if any(w.size != n_window for w in windows):
+        raise ValueError(f"every window must hold {n_window} samples (a record of {duration!r} s and two margins of "
+                         f"{margin!r} s at {fs:g} Hz), got {sorted({w.size for w in windows})}")
     m, c, k = (float(v) for v in design.coefficients())
     f_n, zeta = float(design.natural_frequency), float(design.zeta)
     rows = {snr: [] for snr in snr_levels}
