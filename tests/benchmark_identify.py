@@ -23,6 +23,7 @@ one 60 s record at 50 Hz in under 0.5 s.
 
     .venv/bin/python tests/benchmark_identify.py              # full grid, 100 seeds a cell
     .venv/bin/python tests/benchmark_identify.py --quick      # 3 designs, 10 seeds
+    .venv/bin/python tests/benchmark_identify.py --grid-only --design 5,300,0.05 --snr 20   # one cell
 """
 from __future__ import annotations
 
@@ -97,6 +98,8 @@ def main():
     parser.add_argument("--quick", action="store_true", help="3 designs and 10 seeds, for development")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per cell (default 100, quick 10)")
     parser.add_argument("--snr", type=float, action="append", help="only these SNRs (dB)")
+    parser.add_argument("--design", action="append", metavar="M,K,ZETA",
+                        help="only these designs (kg, N/m, damping ratio), e.g. --design 5,300,0.05")
     parser.add_argument("--skip-grid", action="store_true", help="only the model check and the speed")
     parser.add_argument("--grid-only", action="store_true", help="only the grid of designs")
     parser.add_argument("--speed-only", action="store_true", help=argparse.SUPPRESS)
@@ -113,6 +116,8 @@ def main():
         return
     seeds = args.seeds or (10 if args.quick else 100)
     designs = QUICK if args.quick else [(m, k, z) for m in M_VALUES for k in K_VALUES for z in ZETA_VALUES]
+    if args.design:
+        designs = [_design(text, parser) for text in args.design]
     snrs = tuple(args.snr) if args.snr else SNRS
     print("backpack identification benchmark (tests/benchmark_identify.py), independent experiment")
     print(f"date      {time.strftime('%Y-%m-%d %H:%M')}")
@@ -183,6 +188,16 @@ def main():
               f"{1e3 * t:.0f} ms (target < 500 ms: {'met' if t < 0.5 else 'NO'})", flush=True)
     print(f"coverage  binomial standard error of a 95 % rate over {seeds} runs: {100 * np.sqrt(0.95 * 0.05 / seeds):.1f} %")
     _report(misses)
+
+
+def _design(text, parser):
+    try:
+        m, k, zeta = (float(v) for v in text.split(","))
+    except ValueError:
+        parser.error(f"--design {text!r}: expected three numbers m,k,zeta (kg, N/m, damping ratio)")
+    if not (m > 0 and k > 0 and zeta > 0):
+        parser.error(f"--design {text!r}: m, k and zeta must be positive")
+    return m, k, zeta
 
 
 def _report(misses):

@@ -8,9 +8,10 @@ level is given (the subpackage's notes).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from scipy import optimize, signal
 
 from ... import _validation as check
 from ...core import closed_form
@@ -19,17 +20,18 @@ from ...core.solvers.exact import step_maps
 from ...core.solvers.recursion import Filter
 from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
-from .result import Identification, check_band, finish
+from .result import LOG_GRADIENTS, PARAMETERS, Identification, check_band, finish
 from .diagnostics import cubic_stiffness
 from .spectra import coherent_band, noise_level, prepare, transfer_function
 
 #: the most contiguous blocks of the block sandwich covariance of `identify_time`
-N_BLOCKS = 10
-#: the fewest blocks (Student's t then has 2 degrees of freedom)
+N_BLOCKS = 12
+#: the fewest blocks
 MIN_BLOCKS = 3
-#: a block lasts at least this many decay times 1 / (zeta omega0) = 2 m / c of the fitted pack, so
-#: that the residuals' correlation stays (mostly) within blocks
-BLOCK_DECAY_TIMES = 4.0
+#: a block lasts at least this many decay times 1 / (zeta omega0) = 2 m / c of the fitted pack: the
+#: residuals' correlation reaching past a block's ends is corrected for (`_block_sandwich`), but the
+#: correction leans on the working model less when most of it stays within blocks
+BLOCK_DECAY_TIMES = 3.0
 #: step maps kept per fit: a fit asks for the same (k, c) several times in a row
 CACHED_DESIGNS = 8
 
@@ -186,6 +188,11 @@ class OutputError:
 
     def noise_gain(self, theta):
         """Sum of squares of the model's response to a unit sample of trunk acceleration, (1/1)."""
+        g = self.noise_response(theta)
+        return float(g @ g)
+
+    def noise_response(self, theta):
+        """The model's response to a unit sample of trunk acceleration, centred on it (the spline is two-sided)."""
         k, c = np.exp(theta[:2])
         decay_rate = float(Suspension(self.m, c, k).sigma)
         # long enough for the impulse response to decay below 1e-8 of its peak, both sides of it
@@ -194,8 +201,7 @@ class OutputError:
             impulse = np.zeros(2 * half + 1)
             impulse[half] = 1.0
             self._impulses[half] = spline_pieces(impulse, 1.0 / self.h)
-        g = self.output(self._impulses[half], k, c)
-        return float(g @ g)
+        return self.output(self._impulses[half], k, c)
 
     def noise_term(self, theta):
         """The trunk noise's expected share of the cost per unit noise variance: n g^2 |impulse response|^2."""
@@ -274,15 +280,95 @@ def _compensated_fit(problem, noise_sd, theta, jac, r, notes):
     return theta, jac, r, curvature, noise_sd, compensation_gradient(theta)
 
 
-def _block_sandwich(jac, r, curvature, grad_c, n_blocks):
-    """The block (cluster-robust) sandwich covariance of (ln k, ln c)."""
+def _symmetric_power(a, power):
+    lam, u = np.linalg.eigh(a)
+    return (u * lam**power) @ u.T
+
+
+@dataclass(frozen=True)
+class BlockSandwich:
+    """The block sandwich covariance of theta and the degrees of freedom of each of `PARAMETERS`."""
+
+    covariance: np.ndarray
+    dof: dict
+    corrected: bool            # whether the working model's correction applied (else the plain n / (n - 1))
+
+
+def _block_sandwich(problem, theta, jac, r, curvature, grad_c, n_blocks, noise_sd) -> BlockSandwich:
+    """The block (cluster-robust) sandwich covariance of theta, bias-corrected under a working model.
+
+    Each contiguous block's share of the gradient of the cost (halved, the
+    compensation shared out evenly) is its score; their spread is the meat
+    M of the sandwich B^-1 M B^-1, B half the cost's Hessian. Few blocks
+    bias M low twice: the fitted residual is shorter than the noise
+    (leverage), and the residuals' correlation reaches across the blocks'
+    ends (a lightly damped pack rings for several decay times). Both are
+    corrected as Bell & McCaffrey (2002) do, under a working model of the
+    residual: here the pack sensor's white noise (variance s_y^2) plus the
+    trunk sensor's (`noise_sd`) through the fitted pack, Sigma = s_y^2 I +
+    g^2 sd^2 G G^T, with s_y^2 what the residual's variance leaves. Under it
+    the expected meat E and the score's true variance V = J^T Sigma J are
+    exact quadratic forms, and the meat is scaled to V^(1/2) E^(-1/2) M
+    E^(-1/2) V^(1/2), unbiased under the working model and still computed
+    from the residuals. (Bell & McCaffrey adjust each block's residuals
+    instead, which assumes independent blocks.) Each parameter's variance is
+    then a quadratic form of the noise whose Satterthwaite degrees of
+    freedom, (tr A)^2 / tr A^2 over the blocks' matrix A, replace blocks - 1
+    (Bell & McCaffrey 2002; Imbens & Kolesar 2016): a block that carries
+    most of the information leaves fewer.
+
+    References
+    ----------
+    Bell, R. M. & McCaffrey, D. F. (2002). Bias reduction in standard errors
+    for linear regression with multi-stage samples. Survey Methodology 28(2),
+    169-181. Imbens, G. W. & Kolesar, M. (2016). Robust standard errors in
+    small samples: some practical advice. Review of Economics and Statistics
+    98(4), 701-712. doi:10.1162/REST_a_00552
+    """
     edges = np.linspace(0, r.size, n_blocks + 1).round().astype(int)
-    # each block's share of the gradient of the cost (halved), the compensation shared out evenly
-    scores = np.array([jac[a:b].T @ r[a:b] for a, b in zip(edges[:-1], edges[1:])])
+    blocks = list(zip(edges[:-1], edges[1:]))
+    scores = np.array([jac[a:b].T @ r[a:b] for a, b in blocks])
     scores -= 0.5 * grad_c / n_blocks
     scores -= scores.mean(axis=0)
     bread = np.linalg.inv(0.5 * curvature)
-    return bread @ (scores.T @ scores * n_blocks / (n_blocks - 1)) @ bread
+    meat = scores.T @ scores
+    # the working model: the noise's share of each block's score (rows: the noise samples)
+    forced, basis = problem.simulate(theta)
+    design = np.column_stack([jac, forced, basis] if problem.gain else [jac, basis])
+    hat = np.linalg.pinv(design)
+    gain = problem.linear_fit(theta)[1]
+    response = problem.noise_response(theta) if noise_sd > 0 else np.zeros(1)
+    pack_var = max(float(np.mean(r**2)) - (gain * noise_sd) ** 2 * float(response @ response), 0.0)
+
+    def noise_share(v):
+        # the score v^T e of the residual e as a combination of the two sensors' unit white noises
+        trunk = gain * noise_sd * signal.fftconvolve(v, response[::-1, None], mode="full", axes=0)
+        return np.vstack([math.sqrt(pack_var) * v, trunk])
+
+    shares = []
+    for a, b in blocks:
+        v = -design @ (hat[:, a:b] @ jac[a:b])        # the fitted residual is (I - H) e
+        v[a:b] += jac[a:b]
+        shares.append(noise_share(v))
+    shares = np.hstack(shares)                      # (noise samples, blocks x parameters)
+    p = theta.size
+    gram = (shares.T @ shares).reshape(n_blocks, p, n_blocks, p)
+    expected = np.einsum("gigj->ij", gram)
+    whole = noise_share(jac)
+    true = whole.T @ whole
+    if np.linalg.eigvalsh(expected)[0] > 0 and np.linalg.eigvalsh(true)[0] > 0:
+        scale = _symmetric_power(true, 0.5) @ _symmetric_power(expected, -0.5)
+        corrected = True
+    else:                                           # no noise to model (a noise-free record)
+        scale = math.sqrt(n_blocks / (n_blocks - 1)) * np.eye(p)
+        corrected = False
+    covariance = bread @ scale @ meat @ scale.T @ bread
+    dof = {}
+    for name in PARAMETERS:
+        contrast = scale.T @ bread @ np.append(LOG_GRADIENTS[name][:2], np.zeros(p - 2))
+        a = np.einsum("gihj,i,j->gh", gram, contrast, contrast)
+        dof[name] = float(np.trace(a) ** 2 / np.sum(a * a)) if corrected and np.sum(a * a) > 0 else n_blocks - 1.0
+    return BlockSandwich(covariance, dof, corrected)
 
 
 def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trunk_noise=None, gain=True,
@@ -360,7 +446,12 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     if n_blocks is None:
         decay_time = 1.0 / float(Suspension(m, c, k).sigma)
         n_blocks = int(np.clip(x.size / fs // (BLOCK_DECAY_TIMES * decay_time), MIN_BLOCKS, N_BLOCKS))
-    cov = _block_sandwich(jac, r, curvature, grad_c, n_blocks)
+    sandwich = _block_sandwich(problem, theta, jac, r, curvature, grad_c, n_blocks, noise_used)
+    cov = sandwich.covariance
+    intervals = (f"block sandwich over {n_blocks} contiguous blocks"
+                 + (", corrected under the sensors' white-noise model, Student t with Satterthwaite's degrees of "
+                    f"freedom ({sandwich.dof['f_n']:.1f} for f_n, {sandwich.dof['zeta']:.1f} for zeta)"
+                    if sandwich.corrected else f", Student t with {n_blocks - 1} degrees of freedom"))
     relative_gain = problem.linear_fit(theta)[1]
     skew_s = -float(theta[2]) / fs if skew else 0.0
     skew_sd = float(np.sqrt(max(cov[2, 2], 0.0))) / fs if skew else 0.0
@@ -379,9 +470,8 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     check_band(k, m, f, np.abs(np.fft.rfft(x)) ** 2, notes)
     band, coherence = coherent_band(transfer_function(x, y, fs, trunk_noise=noise_used), min_coherence, fs)
     extras = [name for name, on in (("the pack sensor's relative gain", gain), ("the skew", skew)) if on]
-    return finish(method="time", m=m, k=k, c=c, covariance=cov[:2, :2], dof=n_blocks - 1,
-                  interval_method=(f"block sandwich over {n_blocks} contiguous blocks, Student t with "
-                                   f"{n_blocks - 1} degrees of freedom"
+    return finish(method="time", m=m, k=k, c=c, covariance=cov[:2, :2], dof=sandwich.dof,
+                  interval_method=(intervals
                                    + (f", bias-compensated for the trunk noise ({noise_source})"
                                       if noise_used > 0 else "")
                                    + (", fitted with " + " and ".join(extras) if extras else "")),

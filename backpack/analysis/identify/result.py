@@ -1,7 +1,9 @@
 """The result of an identification: the estimate, its covariance in ln k, ln c, intervals and diagnostics."""
 from __future__ import annotations
 
+import math
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,6 +18,9 @@ CONFIDENCE = 0.95
 MIN_BAND_POWER = 0.01
 
 PARAMETERS = ("k", "c", "f_n", "zeta")
+#: d ln(name) / d(ln k, ln c, ln m) with the data determining k / m and c / m (the last entry at fixed k / m,
+#: c / m): ln f_n = (ln k - ln m) / 2 - ln 2 pi, ln zeta = ln c - (ln k + ln m) / 2 - ln 2
+LOG_GRADIENTS = {"k": (1.0, 0.0, 1.0), "c": (0.0, 1.0, 1.0), "f_n": (0.5, 0.0, 0.0), "zeta": (-0.5, 1.0, 0.0)}
 
 
 class IdentificationWarning(UserWarning):
@@ -38,8 +43,10 @@ class Identification:
         Estimated stiffness (N/m) and damping (N s/m).
     covariance : ndarray, shape (2, 2)
         Covariance of (ln k, ln c).
-    dof : int
-        Degrees of freedom of the Student t quantile of the intervals.
+    dof : float or mapping
+        Degrees of freedom of the Student t quantile of the intervals: one
+        number, or one per name of `PARAMETERS` (``"time"``: Satterthwaite's,
+        per parameter). `dof_of` adds the mass's share.
     interval_method : str
         How `covariance` was obtained.
     band : tuple of float
@@ -102,7 +109,7 @@ class Identification:
     k: float
     c: float
     covariance: np.ndarray
-    dof: int
+    dof: object
     interval_method: str
     band: tuple
     coherence: float
@@ -135,17 +142,39 @@ class Identification:
         """Damping ratio of `suspension`."""
         return float(self.suspension.zeta)
 
-    def _log_gradient(self, name):
-        # ln f_n = (ln k - ln m) / 2 - ln 2 pi and ln zeta = ln c - (ln k + ln m) / 2 - ln 2, with the data
-        # determining k / m and c / m: the last entry is the derivative in ln m at fixed k / m, c / m
-        return {"k": (1.0, 0.0, 1.0), "c": (0.0, 1.0, 1.0), "f_n": (0.5, 0.0, 0.0), "zeta": (-0.5, 1.0, 0.0)}[name]
+    def _variances(self, name):
+        # (the fit's share, the mass's share) of the variance of ln(name)
+        check.choice("name", name, PARAMETERS)
+        *g, g_mass = LOG_GRADIENTS[name]
+        g = np.array(g)
+        return float(g @ self.covariance @ g), (g_mass * self.mass_sd / self.m) ** 2
 
     def log_se(self, name: str) -> float:
         """Standard error of ln(`name`), `name` one of `PARAMETERS` (a relative standard error)."""
-        check.choice("name", name, PARAMETERS)
-        *g, g_mass = self._log_gradient(name)
-        g = np.array(g)
-        return float(np.sqrt(g @ self.covariance @ g + (g_mass * self.mass_sd / self.m) ** 2))
+        return float(np.sqrt(sum(self._variances(name))))
+
+    def dof_of(self, name: str) -> float:
+        """Degrees of freedom of the interval of `name`: the fit's (`dof`), the mass's share added.
+
+        The mass's standard deviation is given, not estimated (infinite
+        degrees of freedom); the sum of the two variances gets the
+        Welch-Satterthwaite degrees of freedom (Satterthwaite 1946, Welch 1947),
+        ``dof (1 + v_mass / v_fit)^2``: k, whose interval is mostly the mass's,
+        gets nearly the normal quantile.
+
+        References
+        ----------
+        Satterthwaite, F. E. (1946). An approximate distribution of estimates
+        of variance components. Biometrics Bulletin 2(6), 110-114.
+        doi:10.2307/3002019. Welch, B. L. (1947). The generalization of
+        'Student's' problem when several different population variances are
+        involved. Biometrika 34(1-2), 28-35. doi:10.1093/biomet/34.1-2.28
+        """
+        fit, mass = self._variances(name)
+        dof = self.dof[name] if isinstance(self.dof, Mapping) else self.dof
+        if mass == 0.0:
+            return float(dof)
+        return float(dof * (1.0 + mass / fit) ** 2) if fit > 0 else math.inf
 
     def se(self, name: str) -> float:
         """Standard error of `name` (delta method: the value times `log_se`)."""
@@ -153,7 +182,7 @@ class Identification:
 
     def interval(self, name: str) -> tuple:
         """The `CONFIDENCE` interval of `name` ("k", "c", "f_n" or "zeta"), symmetric in its logarithm."""
-        quantile = stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.dof)
+        quantile = stats.t.ppf(0.5 + CONFIDENCE / 2.0, self.dof_of(name))
         value, half = getattr(self, name), quantile * self.log_se(name)
         # a huge standard error gives (0, inf), not an overflow
         with np.errstate(over="ignore"):
