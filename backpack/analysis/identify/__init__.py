@@ -42,14 +42,26 @@ s^2 (J^T J)^-1 of the output-error fit is too small (notebook 8 counts how
 often it covers the truth). `identify_time` uses instead a
 block (cluster-robust) sandwich covariance: the record is cut into
 contiguous blocks (`N_BLOCKS` at most, each at least `BLOCK_DECAY_TIMES`
-decay times of the pack long), each block's contribution to the gradient of
-the cost is its score, and the spread of the scores replaces s^2 J^T J
-(Liang & Zeger 1986; Cameron & Miller 2015). Blocks several decay times long
-carry the residuals' correlation within themselves; the interval uses
-Student's t with ``N_BLOCKS - 1`` degrees of freedom, as the number of
-blocks is small. Input noise also biases an output-error fit (the cost
-gains the term N sigma^2 ||g||^2 of the noise filtered by the model, which
-favours less responsive designs; Soderstrom 2018, Ch. 5). With the trunk
+decay times of the pack long, `MIN_BLOCKS` at least), each block's
+contribution to the gradient of the cost is its score, and the spread of
+the scores replaces s^2 J^T J (Liang & Zeger 1986; Cameron & Miller 2015).
+A few blocks understate the spread: the fitted residual is shorter than
+the noise, and a lightly damped pack's ringing carries the residuals'
+correlation across the blocks' ends (docs/benchmarks.md measures both). So
+the sandwich is corrected as Bell & McCaffrey (2002) do, under a working
+model of the residual: the two sensors' white noises, the trunk's through
+the fitted pack, at the levels the fit knows (the trunk's from
+`trunk_noise`, the pack's from what the residual leaves); the correction
+makes the sandwich unbiased under that model while it is still computed
+from the residuals. Each interval uses Student's t with the Satterthwaite
+degrees of freedom of its own variance under the same model (fewer than
+blocks - 1 when a few blocks carry most of the information; Imbens &
+Kolesar 2016; both cited in full in `output_error`), and the declared
+mass's share gets the Welch-Satterthwaite combination
+(`Identification.dof_of`). The cubic-spring check below has no such
+correction and keeps longer blocks (`CUBIC_BLOCK_DECAY_TIMES`). Input noise also biases an output-error fit (the
+cost gains the term N sigma^2 ||g||^2 of the noise filtered by the model,
+which favours less responsive designs; Soderstrom 2018, Ch. 5). With the trunk
 sensor's noise level `trunk_noise` (white noise, standard deviation in
 m/s^2; by default estimated from the record's spectrum near the Nyquist
 frequency, `estimate_trunk_noise`), that term is subtracted from the

@@ -1,9 +1,10 @@
 """k and c by output error: the pack simulated on the measured trunk by the core's exact method, fitted to its acceleration.
 
 The pack's initial state and a constant offset are linear nuisance
-parameters, eliminated at each step (variable projection); the covariance is
-a block sandwich, bias-compensated for the trunk sensor's noise when its
-level is given (the subpackage's notes).
+parameters, eliminated at each step (variable projection); the fit is
+bias-compensated for the trunk sensor's noise, and the covariance is a block
+sandwich corrected under the sensors' white-noise model (the subpackage's
+notes).
 """
 from __future__ import annotations
 
@@ -29,9 +30,13 @@ N_BLOCKS = 12
 #: the fewest blocks
 MIN_BLOCKS = 3
 #: a block lasts at least this many decay times 1 / (zeta omega0) = 2 m / c of the fitted pack: the
-#: residuals' correlation reaching past a block's ends is corrected for (`_block_sandwich`), but the
+#: residuals' correlation reaching past a block's ends is corrected for (`_block_sandwich`), and the
 #: correction leans on the working model less when most of it stays within blocks
 BLOCK_DECAY_TIMES = 3.0
+#: the blocks of the cubic-spring check (`diagnostics.cubic_stiffness`): its plain block variance has
+#: no such correction, so its blocks are longer, at most CUBIC_N_BLOCKS of CUBIC_BLOCK_DECAY_TIMES each
+CUBIC_N_BLOCKS = 10
+CUBIC_BLOCK_DECAY_TIMES = 4.0
 #: step maps kept per fit: a fit asks for the same (k, c) several times in a row
 CACHED_DESIGNS = 8
 
@@ -406,19 +411,23 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
         intervals either way (default True): the low-frequency phase of the
         transmissibility tends to 0, which determines it.
     n_blocks : int, optional
-        Blocks of the sandwich covariance. Default: as many as fit
-        `BLOCK_DECAY_TIMES` decay times 2 m / c of the fitted pack each,
-        between `MIN_BLOCKS` and `N_BLOCKS`; a lightly damped pack on a short
-        record gets few blocks and so wide intervals.
+        Blocks of the sandwich covariance and of the cubic-spring check.
+        Default: for the sandwich, as many as fit `BLOCK_DECAY_TIMES` decay
+        times 2 m / c of the fitted pack each, between `MIN_BLOCKS` and
+        `N_BLOCKS` (a lightly damped pack on a short record gets few blocks,
+        few degrees of freedom and so wide intervals); for the check, as many
+        of `CUBIC_BLOCK_DECAY_TIMES`, at most `CUBIC_N_BLOCKS`.
     min_coherence : float, optional
         The coherence that defines the `band` reported in the diagnostics.
 
     Returns
     -------
     Identification
-        Intervals from the block sandwich covariance with Student's t on
-        ``n_blocks - 1`` degrees of freedom; the relative gain, the skew and
-        the cubic-stiffness diagnostic (`diagnostics.cubic_stiffness`).
+        Intervals from the block sandwich covariance, corrected under the
+        sensors' white-noise model, with Student's t on Satterthwaite's
+        degrees of freedom per parameter (`_block_sandwich`); the relative
+        gain, the skew and the cubic-stiffness diagnostic
+        (`diagnostics.cubic_stiffness`).
 
     Raises
     ------
@@ -443,15 +452,18 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     if np.linalg.eigvalsh(curvature)[0] <= 0:
         curvature = 2.0 * jac.T @ jac             # Gauss-Newton, positive by the rank check of the plain fit
     k, c = (float(v) for v in np.exp(theta[:2]))
+    sandwich_blocks = n_blocks
     if n_blocks is None:
         decay_time = 1.0 / float(Suspension(m, c, k).sigma)
-        n_blocks = int(np.clip(x.size / fs // (BLOCK_DECAY_TIMES * decay_time), MIN_BLOCKS, N_BLOCKS))
-    sandwich = _block_sandwich(problem, theta, jac, r, curvature, grad_c, n_blocks, noise_used)
+        sandwich_blocks = int(np.clip(x.size / fs // (BLOCK_DECAY_TIMES * decay_time), MIN_BLOCKS, N_BLOCKS))
+        # n_blocks: the cubic-spring check's
+        n_blocks = int(np.clip(x.size / fs // (CUBIC_BLOCK_DECAY_TIMES * decay_time), MIN_BLOCKS, CUBIC_N_BLOCKS))
+    sandwich = _block_sandwich(problem, theta, jac, r, curvature, grad_c, sandwich_blocks, noise_used)
     cov = sandwich.covariance
-    intervals = (f"block sandwich over {n_blocks} contiguous blocks"
+    intervals = (f"block sandwich over {sandwich_blocks} contiguous blocks"
                  + (", corrected under the sensors' white-noise model, Student t with Satterthwaite's degrees of "
                     f"freedom ({sandwich.dof['f_n']:.1f} for f_n, {sandwich.dof['zeta']:.1f} for zeta)"
-                    if sandwich.corrected else f", Student t with {n_blocks - 1} degrees of freedom"))
+                    if sandwich.corrected else f", Student t with {sandwich_blocks - 1} degrees of freedom"))
     relative_gain = problem.linear_fit(theta)[1]
     skew_s = -float(theta[2]) / fs if skew else 0.0
     skew_sd = float(np.sqrt(max(cov[2, 2], 0.0))) / fs if skew else 0.0
