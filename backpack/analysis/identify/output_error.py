@@ -312,8 +312,10 @@ def _block_sandwich(problem, theta, jac, r, curvature, grad_c, n_blocks, noise_s
     residual: here the pack sensor's white noise (variance s_y^2) plus the
     trunk sensor's (`noise_sd`) through the fitted pack, Sigma = s_y^2 I +
     g^2 sd^2 G G^T, with s_y^2 what the residual's variance leaves. Under it
-    the expected meat E and the score's true variance V = J^T Sigma J are
-    exact quadratic forms, and the meat is scaled to V^(1/2) E^(-1/2) M
+    the expected meat E and the score's variance V = J^T Sigma J are, to
+    first order in the noise, quadratic forms computed exactly (the trunk
+    noise's share by convolution with the pack's response to a unit trunk
+    sample), and the meat is scaled to V^(1/2) E^(-1/2) M
     E^(-1/2) V^(1/2), unbiased under the working model and still computed
     from the residuals. (Bell & McCaffrey adjust each block's residuals
     instead, which assumes independent blocks.) Each parameter's variance is
