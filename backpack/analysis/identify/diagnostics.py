@@ -1,19 +1,59 @@
-"""Is the linear model right? A test of the output-error residual for a cubic (stiffening or softening) spring.
+"""Is the linear model right? Tests of the output-error residual for what a linear suspension cannot produce.
 
-A spring k z + k3 z^3 changes the pack's acceleration, to first order in k3,
-by (k3 / m) s(t), where s is the linear model's response to the input z^3
-(z the fitted stretch) minus z^3 itself (the spring force's direct share of
-x'' = -(k z + c z' + k3 z^3) / m). Regressing the residual on s, with s
-first made orthogonal to the fit's Jacobian and nuisance terms, is the score
-(Lagrange multiplier) test of k3 = 0, and its coefficient times m estimates
-k3. Its standard error comes from the same contiguous blocks as the
-intervals (the residuals are coloured), with Student's t on blocks - 1
-degrees of freedom. The model is flagged when the two-sided p-value is below
-`NONLINEAR_P`: a linear pack with calibrated blocks is then flagged in about
-that fraction of records, and an amplitude-dependent spring is flagged in a
-fraction that grows with k3 z^2 / k (the benchmark measures both).
-A test of whiteness is of no use here: the trunk noise, filtered by the
-model, colours the residual of a correct model.
+Each test asks whether the residual r of the fit follows a regressor that a
+particular departure from the linear model would add to the pack's
+acceleration, to first order in that departure: a Lagrange-multiplier
+(score) test. The regressor is first made orthogonal to the fit's Jacobian
+and nuisance terms (what the fit itself can absorb); its coefficient is the
+size of the departure; its standard error comes from contiguous blocks of
+the record, as the intervals' do (the residual is coloured), with Student's
+t on blocks - 1 degrees of freedom (`block_regression`).
+
+1. `cubic_stiffness`: a spring k z + k3 z^3 changes the pack's acceleration
+   by (k3 / m) s(t), s the linear model's response to the input z^3 (z the
+   fitted stretch) minus z^3 itself (the spring force's direct share of
+   x'' = -(k z + c z' + k3 z^3) / m). Flagged when p < `NONLINEAR_P`.
+2. `amplitude_dependence`: do the record's high-amplitude stretches follow
+   another k and c than its low-amplitude ones? The samples are split at the
+   median of the stretch's local RMS (over `AMPLITUDE_WINDOW` seconds); the
+   regressors are the Jacobian's columns of ln k and ln c times +1/2 on the
+   high half and -1/2 on the low one, so that their coefficients are the
+   differences of ln k and ln c between the halves (one Gauss-Newton step
+   from the fit: the two halves' f_n and zeta). A stiffening spring gives
+   the high half the higher f_n. Flagged when the smaller of the two p-values,
+   doubled (Bonferroni), is below `AMPLITUDE_P`.
+3. `harmonic_distortion`: the terms of a restoring force polynomial in z and
+   z' up to the third degree, besides the linear ones and k3 z^3, that a pack
+   strap or damper plausibly has (`DISTORTION_TERMS`: an asymmetric spring z^2,
+   z z', quadratic damping z'|z'| and cubic damping z'^3), each filtered
+   through the fitted model as the cubic term is. Their responses carry power
+   at the input's harmonics and intermodulation products that the linear model
+   cannot produce from the trunk's motion (the restoring-force view of Masri &
+   Caughey 1979; Worden & Tomlinson 2001, Ch. 6). Flagged when the smallest
+   p-value times the number of terms (Bonferroni) is below `DISTORTION_P`.
+
+Whiteness is not tested, on purpose. The residual of a correct model is the
+pack sensor's noise minus the trunk sensor's noise filtered by the model
+(errors in variables): it is coloured, with the model's resonance, however
+right the model is, so a plain whiteness test (Ljung & Box 1978) rejects a
+correct model on any record with trunk noise. `ljung_box` computes that test
+so that the result can show it (`Diagnostics.ljung_box_p`, reported and
+never flagged); the tests above use blocks that carry the colour instead.
+
+The family-wise false-alarm rate of the three flagged tests on a linear pack
+is at most the sum of their levels (Bonferroni), `FAMILY_P`; the benchmark
+measures it, and the power against a cubic spring.
+
+References
+----------
+.. [1] Masri, S. F. & Caughey, T. K. (1979). A nonparametric identification
+   technique for nonlinear dynamic problems. J. Appl. Mech. 46(2), 433-447.
+   doi:10.1115/1.3424568
+.. [2] Worden, K. & Tomlinson, G. R. (2001). Nonlinearity in Structural
+   Dynamics: Detection, Identification and Modelling. IOP Publishing.
+   doi:10.1201/9780429138331
+.. [3] Ljung, G. M. & Box, G. E. P. (1978). On a measure of lack of fit in
+   time series models. Biometrika 65(2), 297-303. doi:10.1093/biomet/65.2.297
 """
 from __future__ import annotations
 
@@ -22,8 +62,50 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-#: two-sided p-value below which the linear model is flagged
+#: two-sided p-value of the cubic-spring test below which the linear model is flagged
 NONLINEAR_P = 0.01
+#: Bonferroni p-value of the amplitude-dependence test below which the linear model is flagged
+AMPLITUDE_P = 0.01
+#: Bonferroni p-value of the harmonic-distortion test below which the linear model is flagged
+DISTORTION_P = 0.01
+#: bound on the family-wise false-alarm rate of the three tests on a linear pack (Bonferroni)
+FAMILY_P = NONLINEAR_P + AMPLITUDE_P + DISTORTION_P
+#: the window of the stretch's local RMS that splits a record into its low- and high-amplitude halves, s
+AMPLITUDE_WINDOW = 1.0
+#: the restoring-force terms of the harmonic-distortion test, as functions of the stretch z and its rate v
+DISTORTION_TERMS = {
+    "z^2": lambda z, v: z * z,
+    "z z'": lambda z, v: z * v,
+    "z'|z'|": lambda z, v: v * np.abs(v),
+    "z'^3": lambda z, v: v**3,
+}
+#: lags of the plain Ljung-Box statistic reported for the residual
+LJUNG_BOX_LAGS = 20
+
+
+def block_regression(S, X, r, n_blocks):
+    """Coefficients of the residual on the regressors `S`, made orthogonal to `X`, with block t tests.
+
+    Returns (coefficients, their block-robust covariance, two-sided p-values
+    on n_blocks - 1 degrees of freedom); p = 1 for a regressor that `X`
+    absorbs whole.
+    """
+    S = np.asarray(S, float).reshape(r.size, -1)
+    S_perp = S - X @ np.linalg.lstsq(X, S, rcond=None)[0]
+    A = S_perp.T @ S_perp
+    q = S.shape[1]
+    if not np.all(np.diag(A) > 0) or np.linalg.cond(A) > 1e12:
+        return np.zeros(q), np.full((q, q), np.inf), np.ones(q)
+    b = np.linalg.solve(A, S_perp.T @ r)
+    edges = np.linspace(0, r.size, n_blocks + 1).round().astype(int)
+    scores = np.array([S_perp[lo:hi].T @ (r[lo:hi] - S_perp[lo:hi] @ b) for lo, hi in zip(edges[:-1], edges[1:])])
+    scores -= scores.mean(axis=0)
+    A_inv = np.linalg.inv(A)
+    cov = A_inv @ (scores.T @ scores * n_blocks / (n_blocks - 1)) @ A_inv
+    sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(sd > 0, b / sd, np.inf)
+    return b, cov, 2.0 * stats.t.sf(np.abs(t), n_blocks - 1)
 
 
 @dataclass(frozen=True)
@@ -47,24 +129,162 @@ class CubicStiffness:
                 f"p = {self.p_value:.2g} < {NONLINEAR_P:g}); k and c describe an average over the amplitudes")
 
 
+@dataclass(frozen=True)
+class AmplitudeDependence:
+    """k and c of the record's low- and high-amplitude halves (one Gauss-Newton step from the fit), and the test.
+
+    ``k_ratio`` and ``c_ratio`` are high over low; ``p_value`` is the
+    Bonferroni p-value of the two (min of the two t tests' p, doubled).
+    """
+
+    rms_low: float               # RMS stretch of the low-amplitude half, m
+    rms_high: float
+    f_n_low: float               # Hz
+    f_n_high: float
+    zeta_low: float
+    zeta_high: float
+    k_ratio: float
+    c_ratio: float
+    dof: int
+    p_value: float
+
+    @property
+    def flagged(self) -> bool:
+        return bool(self.p_value < AMPLITUDE_P)
+
+    def note(self) -> str:
+        return (f"the linear model does not fit: the record's high-amplitude half (RMS stretch "
+                f"{1e3 * self.rms_high:.3g} mm) has f_n = {self.f_n_high:.3g} Hz and zeta = {self.zeta_high:.3g}, "
+                f"its low-amplitude half ({1e3 * self.rms_low:.3g} mm) f_n = {self.f_n_low:.3g} Hz and "
+                f"zeta = {self.zeta_low:.3g} (p = {self.p_value:.2g} < {AMPLITUDE_P:g})")
+
+
+@dataclass(frozen=True)
+class HarmonicDistortion:
+    """The restoring-force terms of `DISTORTION_TERMS`: each one's t statistic, and the Bonferroni p-value."""
+
+    terms: tuple
+    t: tuple
+    dof: int
+    p_value: float
+
+    @property
+    def flagged(self) -> bool:
+        return bool(self.p_value < DISTORTION_P)
+
+    @property
+    def strongest(self) -> str:
+        return self.terms[int(np.argmax(np.abs(self.t)))]
+
+    def note(self) -> str:
+        return (f"the linear model does not fit: the residual carries the harmonic distortion of a restoring-force "
+                f"term {self.strongest} (p = {self.p_value:.2g} < {DISTORTION_P:g}, over the terms "
+                f"{', '.join(self.terms)})")
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """The model checks of an output-error fit; `flagged` if any of the three tests rejects the linear model.
+
+    ``ljung_box_p`` is the plain whiteness test of the residual, shown and
+    never flagged: the residual of a correct model is coloured by the trunk
+    noise filtered through it (the module's notes).
+    """
+
+    cubic: CubicStiffness
+    amplitude: AmplitudeDependence
+    distortion: HarmonicDistortion
+    ljung_box_p: float
+    n_blocks: int
+
+    @property
+    def tests(self) -> tuple:
+        return (self.cubic, self.amplitude, self.distortion)
+
+    @property
+    def flagged(self) -> bool:
+        return any(test.flagged for test in self.tests)
+
+    def notes(self) -> list:
+        return [test.note() for test in self.tests if test.flagged]
+
+
 def cubic_stiffness(problem, theta, jac, r, n_blocks) -> CubicStiffness:
     """The cubic-spring score test on the fitted output-error `problem` at `theta` (residual `r`)."""
     k, c = np.exp(theta[:2])
     z = problem.states(problem.pieces, k, c)[0]
-    cube = z**3
-    s = problem.output(problem.pieces_of(cube), k, c) - cube
-    s = problem.linear_fit(theta)[1] * s[problem.keep]
-    _, basis = problem.simulate(theta)
-    X = np.column_stack([jac, basis])
-    s_perp = s - X @ np.linalg.lstsq(X, s, rcond=None)[0]
-    ss = float(s_perp @ s_perp)
-    if ss <= 0:
+    s = problem.force_response(theta, z**3)
+    b, cov, p = block_regression(s, problem.nuisance_and_jacobian(theta, jac), r, n_blocks)
+    if not np.isfinite(cov[0, 0]):
         return CubicStiffness(0.0, 0.0, n_blocks - 1, 1.0, 0.0)
-    b = float(s_perp @ r) / ss
-    edges = np.linspace(0, r.size, n_blocks + 1).round().astype(int)
-    scores = np.array([s_perp[lo:hi] @ (r[lo:hi] - b * s_perp[lo:hi]) for lo, hi in zip(edges[:-1], edges[1:])])
-    var = float(np.sum((scores - scores.mean()) ** 2)) * n_blocks / (n_blocks - 1) / ss**2
-    t = b / np.sqrt(var) if var > 0 else np.inf
-    p = float(2.0 * stats.t.sf(abs(t), n_blocks - 1))
-    k3 = b * problem.m
-    return CubicStiffness(float(k3), float(t), n_blocks - 1, p, float(k3 * np.mean(z**2) / k))
+    sd = np.sqrt(cov[0, 0])
+    k3 = float(b[0]) * problem.m
+    return CubicStiffness(k3, float(b[0] / sd) if sd > 0 else np.inf, n_blocks - 1, float(p[0]),
+                          float(k3 * np.mean(z**2) / k))
+
+
+def local_rms(z, window):
+    """RMS of `z` over a centred moving window of `window` samples (shorter at the ends)."""
+    window = max(int(window), 1)
+    csum = np.concatenate([[0.0], np.cumsum(z * z)])
+    i = np.arange(z.size)
+    lo = np.clip(i - window // 2, 0, z.size)
+    hi = np.clip(lo + window, 0, z.size)
+    return np.sqrt((csum[hi] - csum[lo]) / (hi - lo))
+
+
+def amplitude_dependence(problem, theta, jac, r, n_blocks) -> AmplitudeDependence:
+    """The two amplitude halves' k and c and the test of their difference, on the fitted `problem`."""
+    k, c = np.exp(theta[:2])
+    z = problem.states(problem.pieces, k, c)[0][problem.keep]
+    amplitude = local_rms(z, AMPLITUDE_WINDOW / problem.h)
+    high = amplitude > np.median(amplitude)
+    w = np.where(high, 0.5, -0.5)
+    # r ~ -jac d theta: the difference of (ln k, ln c) between the halves is the coefficient of -jac w
+    b, cov, p = block_regression(-jac[:, :2] * w[:, None], problem.nuisance_and_jacobian(theta, jac), r, n_blocks)
+    if not np.all(np.isfinite(cov)):
+        b, p = np.zeros(2), np.ones(2)
+    m = problem.m
+    halves = {}
+    for name, sign in (("low", -0.5), ("high", 0.5)):
+        k_half, c_half = k * np.exp(sign * b[0]), c * np.exp(sign * b[1])
+        halves[name] = (float(np.sqrt(k_half / m) / (2.0 * np.pi)), float(c_half / (2.0 * np.sqrt(k_half * m))))
+    return AmplitudeDependence(float(np.sqrt(np.mean(z[~high] ** 2))), float(np.sqrt(np.mean(z[high] ** 2))),
+                               halves["low"][0], halves["high"][0], halves["low"][1], halves["high"][1],
+                               float(np.exp(b[0])), float(np.exp(b[1])), n_blocks - 1,
+                               float(min(1.0, 2.0 * np.min(p))))
+
+
+def harmonic_distortion(problem, theta, jac, r, n_blocks) -> HarmonicDistortion:
+    """The test of the residual for the responses to the restoring-force terms `DISTORTION_TERMS`."""
+    k, c = np.exp(theta[:2])
+    z, v = problem.states(problem.pieces, k, c)
+    X = problem.nuisance_and_jacobian(theta, jac)
+    terms, ts, ps = [], [], []
+    for name, term in DISTORTION_TERMS.items():
+        s = problem.force_response(theta, term(z, v))
+        b, cov, p = block_regression(s, X, r, n_blocks)
+        sd = np.sqrt(cov[0, 0]) if np.isfinite(cov[0, 0]) else np.inf
+        terms.append(name)
+        ts.append(float(b[0] / sd) if sd > 0 else np.inf)
+        ps.append(float(p[0]))
+    return HarmonicDistortion(tuple(terms), tuple(ts), n_blocks - 1, float(min(1.0, len(ps) * min(ps))))
+
+
+def ljung_box(r, lags=LJUNG_BOX_LAGS) -> float:
+    """p-value of the plain Ljung-Box test that `r` is white, over `lags` lags (chi-square on `lags` dof)."""
+    r = np.asarray(r, float) - np.mean(r)
+    n = r.size
+    denominator = float(r @ r)
+    if denominator <= 0:
+        return 1.0
+    rho = np.array([r[:-j] @ r[j:] for j in range(1, lags + 1)]) / denominator
+    q = n * (n + 2) * float(np.sum(rho**2 / (n - np.arange(1, lags + 1))))
+    return float(stats.chi2.sf(q, lags))
+
+
+def diagnose(problem, theta, jac, r, n_blocks) -> Diagnostics:
+    """All model checks of the fitted output-error `problem` at `theta` (residual `r`, blocks of the intervals)."""
+    return Diagnostics(cubic_stiffness(problem, theta, jac, r, n_blocks),
+                       amplitude_dependence(problem, theta, jac, r, n_blocks),
+                       harmonic_distortion(problem, theta, jac, r, n_blocks), ljung_box(r), n_blocks)

@@ -20,7 +20,7 @@ from ...core.solvers.recursion import Filter
 from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
 from .result import Identification, check_band, finish
-from .diagnostics import cubic_stiffness
+from .diagnostics import diagnose
 from .spectra import coherent_band, noise_level, prepare, transfer_function
 
 #: the most contiguous blocks of the block sandwich covariance of `identify_time`
@@ -183,6 +183,22 @@ class OutputError:
                 if cost < best[0]:
                     best = (cost, (k, c))
         return best[1]
+
+    def force_response(self, theta, force):
+        """The fitted output's change, at the kept samples, per unit of an extra spring force / m (samples, full grid).
+
+        A restoring force m f(t) added to k z + c z' changes the pack's
+        acceleration by the linear model's response to the input f minus f
+        itself (x'' = -(k z + c z' + m f) / m), times the sensor's gain.
+        """
+        k, c = np.exp(theta[:2])
+        s = self.output(self.pieces_of(force), k, c) - force
+        return self.linear_fit(theta)[1] * s[self.keep]
+
+    def nuisance_and_jacobian(self, theta, jac):
+        """The columns a model check must be orthogonal to: the Jacobian, the nuisance basis and the forced output."""
+        forced, basis = self.simulate(theta)
+        return np.column_stack([jac, basis] + ([forced] if self.gain else []))
 
     def noise_gain(self, theta):
         """Sum of squares of the model's response to a unit sample of trunk acceleration, (1/1)."""
@@ -372,9 +388,8 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
         raise ValueError(f"the pack signal fits the model only with a negative gain ({relative_gain:.3g}): "
                          f"one sensor is mounted upside down, the signals are not trunk and pack, or the records "
                          f"are misaligned by more than {MAX_SKEW_SAMPLES:g} samples (align them first)")
-    cubic = cubic_stiffness(problem, theta, jac, r, n_blocks)
-    if cubic.flagged:
-        notes.append(cubic.note())
+    diagnostics = diagnose(problem, theta, jac, r, n_blocks)
+    notes.extend(diagnostics.notes())
     f = np.fft.rfftfreq(x.size, 1.0 / fs)
     check_band(k, m, f, np.abs(np.fft.rfft(x)) ** 2, notes)
     band, coherence = coherent_band(transfer_function(x, y, fs, trunk_noise=noise_used), min_coherence, fs)
@@ -388,6 +403,7 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
                   band=band, coherence=coherence, residual=float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2))),
                   condition=float(np.linalg.cond(jac)), n_samples=x.size, fs=fs, trunk_noise=noise_used,
                   notes=notes, fitted=problem.y - r, mass_sd=mass_sd, gain=relative_gain, skew=skew_s,
-                  skew_sd=skew_sd, nonlinearity=cubic, calibrated=True,
+                  skew_sd=skew_sd, nonlinearity=diagnostics.cubic, diagnostics=diagnostics,
+                  calibrated=True,
                   jacobian_covariance=(float(r @ r) / (r.size - 5 - problem.n_params)
                                        * np.linalg.inv(jac.T @ jac))[:2, :2])

@@ -120,6 +120,8 @@ class Identification:
     skew_sd: float = 0.0
     nonlinearity: object = field(default=None, repr=False)
     calibrated: bool = False
+    diagnostics: object = field(default=None, repr=False)
+    alignment: object = field(default=None, repr=False)
 
     @property
     def suspension(self) -> Suspension:
@@ -189,7 +191,7 @@ def check_band(result_k, m, f, psd, notes):
 
 def finish(*, method, m, k, c, covariance, dof, interval_method, band, coherence, residual, condition,
            n_samples, fs, trunk_noise, notes, fitted=None, jacobian_covariance=None, mass_sd=0.0, gain=1.0,
-           skew=0.0, skew_sd=0.0, nonlinearity=None, calibrated=False):
+           skew=0.0, skew_sd=0.0, nonlinearity=None, calibrated=False, diagnostics=None, alignment=None):
     """The `Identification`, after the notes on its intervals; every note is issued as a warning."""
     covariance = np.asarray(covariance, float)
     if not np.all(np.isfinite(covariance)):
@@ -198,7 +200,7 @@ def finish(*, method, m, k, c, covariance, dof, interval_method, band, coherence
     fields = dict(method=method, m=m, k=k, c=c, dof=dof, interval_method=interval_method, band=band,
                   coherence=coherence, residual=residual, condition=condition, n_samples=n_samples, fs=fs,
                   trunk_noise=trunk_noise, mass_sd=mass_sd, gain=gain, skew=skew, skew_sd=skew_sd,
-                  nonlinearity=nonlinearity, calibrated=calibrated)
+                  nonlinearity=nonlinearity, calibrated=calibrated, diagnostics=diagnostics, alignment=alignment)
     r = Identification(covariance=covariance, notes=tuple(notes), **fields)
     for name in ("k", "c"):
         lo, hi = r.interval(name)
