@@ -21,7 +21,7 @@ from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
 from .result import Identification, check_band, finish
 from .diagnostics import diagnose
-from .spectra import coherent_band, noise_level, prepare, transfer_function
+from .spectra import coherent_band, estimate_skew, noise_level, prepare, shifted, transfer_function
 
 #: the most contiguous blocks of the block sandwich covariance of `identify_time`
 N_BLOCKS = 10
@@ -219,6 +219,16 @@ class OutputError:
         return self.keep.size * gain**2 * self.noise_gain(theta)
 
 
+def prediction_error(fs, m, gain):
+    """The misalignment pre-check's judge: ``error(x, y)``, the relative RMS residual of the best design of the
+    coarse grid (`OutputError.grid_start`, no skew) predicting the pack record y from the trunk record x."""
+    def error(x, y):
+        problem = OutputError(x, y, fs, m, gain=gain, skew=False)
+        r = problem.residual(np.log(problem.grid_start()))
+        return float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2)))
+    return error
+
+
 def _start(problem, start):
     if start is None:
         return problem.grid_start()
@@ -361,6 +371,11 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     mass_sd = float(check.nonnegative("mass_sd", mass_sd))
     if mass_sd >= m:
         raise ValueError(f"`mass_sd` = {mass_sd!r} kg is not smaller than the mass {m!r} kg")
+    # the misalignment pre-check: a skew the fit cannot reach with a margin for the pre-check's error (any
+    # whole sample when the skew is not fitted) is taken out by whole samples first
+    alignment = estimate_skew(x, y, fs, max_skew_samples=MAX_SKEW_SAMPLES - 0.5 if skew else 0.5,
+                              prediction_error=prediction_error(fs, m, bool(gain)))
+    x, y = shifted(x, y, alignment.shift)
     noise_sd, noise_source = noise_level(trunk_noise, x, fs)
     if n_blocks is not None:
         n_blocks = check.positive_int("n_blocks", n_blocks)
@@ -390,6 +405,8 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
                          f"are misaligned by more than {MAX_SKEW_SAMPLES:g} samples (align them first)")
     diagnostics = diagnose(problem, theta, jac, r, n_blocks)
     notes.extend(diagnostics.notes())
+    if alignment.note() is not None:
+        notes.append(alignment.note())
     f = np.fft.rfftfreq(x.size, 1.0 / fs)
     check_band(k, m, f, np.abs(np.fft.rfft(x)) ** 2, notes)
     band, coherence = coherent_band(transfer_function(x, y, fs, trunk_noise=noise_used), min_coherence, fs)
@@ -402,7 +419,8 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
                                    + (", fitted with " + " and ".join(extras) if extras else "")),
                   band=band, coherence=coherence, residual=float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2))),
                   condition=float(np.linalg.cond(jac)), n_samples=x.size, fs=fs, trunk_noise=noise_used,
-                  notes=notes, fitted=problem.y - r, mass_sd=mass_sd, gain=relative_gain, skew=skew_s,
+                  notes=notes, fitted=problem.y - r, mass_sd=mass_sd, gain=relative_gain,
+                  skew=skew_s + alignment.shift / fs, alignment=alignment,
                   skew_sd=skew_sd, nonlinearity=diagnostics.cubic, diagnostics=diagnostics,
                   calibrated=True,
                   jacobian_covariance=(float(r @ r) / (r.size - 5 - problem.n_params)

@@ -191,3 +191,204 @@ def coherent_band(est, min_coherence, fs):
     return (float(f[sel][0]), float(f[sel][-1])), float(est.coherence[sel].mean())
 
 
+
+
+# -- the misalignment pre-check ---------------------------------------------------------------
+
+#: the widest skew the pre-check's phase fit searches around its coarse estimate, as a fraction of the
+#: Welch segment (a skew of a quarter segment costs a quarter of each segment's overlap of the records)
+MAX_LAG_FRACTION = 0.25
+#: the pre-check's grid of skews, in samples (then refined between the grid's points)
+LAG_GRID_STEP = 0.25
+#: the fewest coherent bins that determine a skew besides k / m and c / m
+MIN_ALIGNMENT_BINS = 8
+#: a skew beyond the fit's reach is taken out only if the aligned records are predicted with a relative RMS
+#: error this fraction smaller than as recorded: a soft pack moves almost sinusoidally at the step frequency,
+#: so that a skew of a whole step period changes the prediction little, and a noisy record can favour it
+MIN_ALIGNMENT_GAIN = 0.05
+
+
+@dataclass(frozen=True)
+class Alignment:
+    """The misalignment pre-check: how much later (s) the pack sensor samples than the trunk's, and what was done.
+
+    Attributes
+    ----------
+    skew : float
+        The estimate from the phase of H1 fitted with the transmissibility
+        and a pure delay (`estimate_skew`), s; nan when too few bins are
+        coherent to tell.
+    shift : int
+        Whole samples of skew taken out of the records before the fit (0
+        when `skew` is within what the fit estimates itself, or not
+        confirmed).
+    status : str
+        ``"within the fit"``, ``"aligned"`` (`shift` taken out),
+        ``"not confirmed"`` (aligned by `skew` the pack is not predicted
+        better than as recorded: the estimate may be an alias a whole step
+        period away, and the records are fitted as recorded) or
+        ``"undetermined"``.
+    prediction_error : tuple of float
+        When a shift was considered: the relative RMS error of the pack
+        predicted from the trunk by the time-domain model, for the records as
+        recorded and aligned by `skew` (`MIN_ALIGNMENT_GAIN` decides).
+    """
+
+    skew: float
+    shift: int
+    status: str
+    fs: float
+    bins: int
+    prediction_error: tuple = (np.nan, np.nan)
+
+    def note(self):
+        """The warning the pre-check gives (None when the records are within the fit's reach)."""
+        where = f"{1e3 * self.skew:.3g} ms ({self.skew * self.fs:.3g} samples)"
+        if self.status == "aligned":
+            return (f"the records were misaligned: the pack sensor samples {where} after the trunk's, by the phase "
+                    f"of their transfer function; {self.shift} whole samples of it were taken out before the fit, "
+                    f"which fitted the rest (the skew reported is the total)")
+        if self.status == "not confirmed":
+            return (f"the misalignment pre-check's estimate, a skew of {where}, is not confirmed: aligned by it, the "
+                    f"records are predicted with the relative error {self.prediction_error[1]:.3g} against "
+                    f"{self.prediction_error[0]:.3g} as recorded, less than {100 * MIN_ALIGNMENT_GAIN:g} % better "
+                    f"(a skew of whole step periods is hard to see), so they are fitted as recorded")
+        if self.status == "undetermined":
+            return (f"the alignment of the records could not be checked: only {self.bins} frequency bins are coherent "
+                    f"(at least {MIN_ALIGNMENT_BINS} are needed)")
+        return None
+
+
+def _delay_misfit(h1, w, sd, tau):
+    """Weighted misfit of the transmissibility to H1 with each delay of `tau` (s, an array) taken off, and k/m, c/m.
+
+    k / m and c / m are linear (Sanathanan-Koerner: (H - 1)(k/m) + i w (H - 1)(c/m) = w^2 H, reweighted
+    towards the output error), solved for every delay at once; inf where no positive pair fits.
+    """
+    tau = np.atleast_1d(np.asarray(tau, float))[:, None]
+    h = h1[None, :] * np.exp(-1j * w[None, :] * tau)
+    scale = np.broadcast_to(1.0 / sd, h.shape)
+    valid = np.ones(tau.shape[0], bool)
+    for _ in range(3):
+        a1, a2, b = (h - 1.0) * scale, 1j * w * (h - 1.0) * scale, w * w * h * scale
+        n11, n22 = np.sum(np.abs(a1) ** 2, axis=1), np.sum(np.abs(a2) ** 2, axis=1)
+        n12 = np.sum((a1 * a2.conj()).real, axis=1)
+        r1, r2 = np.sum((a1 * b.conj()).real, axis=1), np.sum((a2 * b.conj()).real, axis=1)
+        det = n11 * n22 - n12**2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            kappa, gamma = (n22 * r1 - n12 * r2) / det, (n11 * r2 - n12 * r1) / det
+        valid &= (det > 0) & (kappa > 0) & (gamma > 0)
+        kappa, gamma = np.where(valid, kappa, 1.0)[:, None], np.where(valid, gamma, 1.0)[:, None]
+        denominator = kappa - w * w + 1j * gamma * w
+        scale = 1.0 / (sd * np.abs(denominator))
+    misfit = np.sum(np.abs((h - (kappa + 1j * gamma * w) / denominator) / sd) ** 2, axis=1)
+    return np.where(valid, misfit, np.inf), kappa[:, 0], gamma[:, 0]
+
+
+def _coarse_skew(x, y, fs):
+    """The skew in whole samples, roughly: minus the lag of the peak of the impulse response, H1's inverse FFT.
+
+    The peak comes after the skew by the suspension's own rise time (a
+    quarter period of f_n at most), far less than the record's length; the
+    phase fit that follows finds the rest.
+    """
+    nperseg = min(4 * default_nperseg(x.size), x.size // 2)
+    est = transfer_function(x, y, fs, nperseg=nperseg)
+    h1 = np.where(np.isfinite(est.h1) & (est.frequency <= NYQUIST_FRACTION * fs / 2), est.h1, 0.0)
+    response = np.fft.irfft(h1 * np.cos(0.5 * np.pi * est.frequency / (fs / 2)) ** 2, nperseg)
+    # the first lag that reaches half the peak: a lightly damped pack's later lobes can be the highest
+    lags = np.concatenate([np.arange(-(nperseg // 2), 0), np.arange(nperseg - nperseg // 2)])
+    response = np.abs(np.concatenate([response[nperseg - nperseg // 2:], response[:nperseg - nperseg // 2]]))
+    return -int(lags[np.argmax(response >= 0.5 * response.max())])
+
+
+def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, prediction_error=None) -> Alignment:
+    """How much later the pack sensor samples than the trunk's, from the phase of H1 (the fit's pre-check).
+
+    The cross-correlation's peak is not the skew: the pack lags the trunk
+    through the suspension itself, by its phase at the gait's harmonics. The
+    transmissibility's phase tends to 0 at low frequency and follows the
+    model's shape above it, while a skew adds the phase -w skew, growing with
+    frequency; so H1 over the coherent bins (the trunk's noise is left in: it
+    biases |H1|, not its phase) is fitted with the transmissibility times a
+    pure delay, k / m and c / m linear (Sanathanan-Koerner) at each skew of a
+    grid of `LAG_GRID_STEP` samples, then refined between the grid's points.
+    The grid spans +- `MAX_LAG_FRACTION` of a Welch segment around a coarse
+    estimate, the onset of the impulse response (H1's inverse FFT over
+    longer segments), so that a skew of many samples keeps the segments'
+    overlap. At the gait's harmonics a skew and that skew plus whole step
+    periods look alike; the bins between them tell them apart, and when they
+    are weak the estimate can alias: a skew beyond `max_skew_samples` is
+    taken out only if the time-domain model predicts the aligned records
+    better, by `MIN_ALIGNMENT_GAIN`, than the records as recorded
+    (`prediction_error`).
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Mean-free trunk and pack accelerations (`prepare`).
+    fs : float
+        Sampling rate, Hz.
+    min_coherence : float, optional
+        The bins fitted reach this coherence.
+    max_skew_samples : float, optional
+        The skew (samples) within which the records are left as they are
+        (default None: never aligned, the skew only estimated).
+    prediction_error : callable, optional
+        ``prediction_error(x, y)``, the relative RMS error with which the
+        model predicts the pack record y from the trunk record x; a skew
+        beyond `max_skew_samples` is taken out when it lowers that error by
+        `MIN_ALIGNMENT_GAIN` (without it, never).
+
+    Raises
+    ------
+    ValueError
+        When the best skew lies at the search's edge: the records are
+        misaligned by more than the pre-check resolves.
+    """
+    from scipy import optimize
+
+    coarse = _coarse_skew(x, y, fs)
+    x_c, y_c = shifted(x, y, coarse)
+    est = transfer_function(x_c, y_c, fs)
+    f = est.frequency
+    sel = (f > 0) & (f <= NYQUIST_FRACTION * fs / 2) & (est.coherence >= min_coherence) & np.isfinite(est.h1)
+    if sel.sum() < MIN_ALIGNMENT_BINS:
+        return Alignment(np.nan, 0, "undetermined", float(fs), int(sel.sum()))
+    w, h1 = 2.0 * np.pi * f[sel], est.h1[sel]
+    sd = np.maximum(est.relative_error()[sel] * np.abs(h1), 1e-12 * np.abs(h1).max())
+    nperseg = default_nperseg(x.size)
+    reach = MAX_LAG_FRACTION * nperseg
+    grid = np.arange(-reach, reach + LAG_GRID_STEP / 2, LAG_GRID_STEP)
+    misfit, kappa, gamma = _delay_misfit(h1, w, sd, grid / fs)
+    if not np.any(np.isfinite(misfit)):
+        return Alignment(np.nan, 0, "undetermined", float(fs), int(sel.sum()))
+    best = int(np.argmin(misfit))
+    if best in (0, grid.size - 1):
+        raise ValueError(
+            f"the records are misaligned by {(coarse + grid[best]) / fs:.3g} s or more, beyond what the misalignment "
+            f"pre-check resolves (+-{reach / fs:.3g} s around its coarse estimate {coarse / fs:.3g} s): align them first")
+    sol = optimize.minimize_scalar(lambda q: float(_delay_misfit(h1, w, sd, q / fs)[0][0]),
+                                   bounds=(grid[best] - LAG_GRID_STEP, grid[best] + LAG_GRID_STEP), method="bounded",
+                                   options=dict(xatol=1e-3))
+    skew = float(sol.x) + coarse
+    if max_skew_samples is None or abs(skew) <= max_skew_samples:
+        return Alignment(skew / fs, 0, "within the fit", float(fs), int(sel.sum()))
+    shift = int(round(skew))
+    if prediction_error is None:
+        return Alignment(skew / fs, 0, "not confirmed", float(fs), int(sel.sum()))
+    errors = (float(prediction_error(x, y)), float(prediction_error(*shifted(x, y, shift))))
+    status = "aligned" if errors[1] < (1.0 - MIN_ALIGNMENT_GAIN) * errors[0] else "not confirmed"
+    return Alignment(skew / fs, shift if status == "aligned" else 0, status, float(fs), int(sel.sum()), errors)
+
+
+def shifted(x, y, skew):
+    """The records with a skew of `skew` whole samples taken out (their common part), means removed.
+
+    A pack sensor that samples `skew` intervals late holds at sample i what
+    the trunk's holds at i + `skew`.
+    """
+    if skew == 0:
+        return x, y
+    x, y = (x[skew:], y[:-skew]) if skew > 0 else (x[:skew], y[-skew:])
+    return x - x.mean(), y - y.mean()
