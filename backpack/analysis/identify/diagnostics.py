@@ -72,31 +72,42 @@ DISTORTION_P = 0.01
 FAMILY_P = NONLINEAR_P + AMPLITUDE_P + DISTORTION_P
 #: the window of the stretch's local RMS that splits a record into its low- and high-amplitude halves, s
 AMPLITUDE_WINDOW = 1.0
-#: the restoring-force terms of the harmonic-distortion test, as functions of the stretch z and its rate v
+#: the restoring-force terms of the harmonic-distortion test, as functions of the stretch z and its rate v,
+#: with their derivatives in z and v (which carry the trunk noise into the regressor, `noise_bias`)
 DISTORTION_TERMS = {
-    "z^2": lambda z, v: z * z,
-    "z z'": lambda z, v: z * v,
-    "z'|z'|": lambda z, v: v * np.abs(v),
-    "z'^3": lambda z, v: v**3,
+    "z^2": (lambda z, v: z * z, lambda z, v: 2.0 * z, lambda z, v: 0.0 * v),
+    "z z'": (lambda z, v: z * v, lambda z, v: v, lambda z, v: z),
+    "z'|z'|": (lambda z, v: v * np.abs(v), lambda z, v: 0.0 * z, lambda z, v: 2.0 * np.abs(v)),
+    "z'^3": (lambda z, v: v**3, lambda z, v: 0.0 * z, lambda z, v: 3.0 * v * v),
 }
 #: lags of the plain Ljung-Box statistic reported for the residual
 LJUNG_BOX_LAGS = 20
 
 
-def block_regression(S, X, r, n_blocks):
+def block_regression(S, X, r, n_blocks, bias_s=None, bias_x=None):
     """Coefficients of the residual on the regressors `S`, made orthogonal to `X`, with block t tests.
 
+    `bias_s` (one per column of `S`) and `bias_x` (one per column of `X`)
+    are the expected products of the columns with the residual of the true
+    linear model, S^T r and X^T r, that the trunk noise gives them (errors in
+    variables; None: none); their share is taken off the coefficients.
     Returns (coefficients, their block-robust covariance, two-sided p-values
     on n_blocks - 1 degrees of freedom); p = 1 for a regressor that `X`
     absorbs whole.
     """
     S = np.asarray(S, float).reshape(r.size, -1)
-    S_perp = S - X @ np.linalg.lstsq(X, S, rcond=None)[0]
+    projection = np.linalg.lstsq(X, S, rcond=None)[0]
+    S_perp = S - X @ projection
     A = S_perp.T @ S_perp
     q = S.shape[1]
     if not np.all(np.diag(A) > 0) or np.linalg.cond(A) > 1e12:
         return np.zeros(q), np.full((q, q), np.inf), np.ones(q)
-    b = np.linalg.solve(A, S_perp.T @ r)
+    expected = np.zeros(q)
+    if bias_s is not None:
+        expected += bias_s
+    if bias_x is not None:
+        expected -= projection.T @ bias_x
+    b = np.linalg.solve(A, S_perp.T @ r - expected)
     edges = np.linspace(0, r.size, n_blocks + 1).round().astype(int)
     scores = np.array([S_perp[lo:hi].T @ (r[lo:hi] - S_perp[lo:hi] @ b) for lo, hi in zip(edges[:-1], edges[1:])])
     scores -= scores.mean(axis=0)
@@ -209,12 +220,62 @@ class Diagnostics:
         return [test.note() for test in self.tests if test.flagged]
 
 
-def cubic_stiffness(problem, theta, jac, r, n_blocks) -> CubicStiffness:
-    """The cubic-spring score test on the fitted output-error `problem` at `theta` (residual `r`)."""
+@dataclass(frozen=True)
+class NoiseBias:
+    """What the trunk sensor's white noise (standard deviation `sd`) adds, on average, to the products of a
+    model check's regressors and the true model's residual (errors in variables).
+
+    A regressor made from the stretch z and its rate v of the noisy trunk
+    carries the noise through phi_z dz + phi_v dv; the residual carries it
+    as -gain G e. Their expected product, summed over the record, is
+    -gain^2 sd^2 (C_z sum phi_z + C_v sum phi_v), where C_z = sum_l F(l) K_z(l),
+    F = G - 1 the regressor's filter and K_z(l) = sum_i h_z(i) G(i + l), from
+    the model's impulse responses (`OutputError.impulse_responses`). The
+    fit's own columns get theirs from the bias compensation: half the
+    gradient of the compensation for the Jacobian, -sd^2 C / gain for the
+    forced output (C the compensation itself), 0 for the noise-free basis.
+    """
+
+    sd: float
+    gain: float
+    c_z: float
+    c_v: float
+    columns: np.ndarray          # the expected X^T r of the fit's columns
+
+    def of_force(self, phi_z, phi_v) -> float:
+        return float(-self.gain**2 * self.sd**2 * (self.c_z * np.sum(phi_z) + self.c_v * np.sum(phi_v)))
+
+
+def noise_bias(problem, theta, n_columns, trunk_noise, compensation_gradient) -> NoiseBias:
+    """The `NoiseBias` of the fitted `problem` for a trunk noise `trunk_noise` (m/s^2; 0: none)."""
+    gain = problem.linear_fit(theta)[1]
+    columns = np.zeros(n_columns)
+    if trunk_noise <= 0:
+        return NoiseBias(0.0, gain, 0.0, 0.0, columns)
+    lags, g, hz, hv = problem.impulse_responses(theta)
+    half = lags.size // 2
+    # K(l) = sum_i h(i) g(i + l) on the lags -half..half of the impulse responses
+    k_z = np.correlate(g, hz, mode="full")[lags.size - 1 - half: lags.size + half]
+    k_v = np.correlate(g, hv, mode="full")[lags.size - 1 - half: lags.size + half]
+    f = g.copy()
+    f[half] -= 1.0
+    n_theta = np.size(compensation_gradient)
+    columns[:n_theta] = 0.5 * np.asarray(compensation_gradient)
+    if problem.gain:
+        columns[-1] = -trunk_noise**2 * problem.noise_term(theta) / gain
+    return NoiseBias(float(trunk_noise), gain, float(f @ k_z), float(f @ k_v), columns)
+
+
+def cubic_stiffness(problem, theta, jac, r, n_blocks, bias=None) -> CubicStiffness:
+    """The cubic-spring score test on the fitted output-error `problem` at `theta` (residual `r`).
+
+    `bias`: the `NoiseBias` of the trunk noise (None: no trunk noise).
+    """
     k, c = np.exp(theta[:2])
-    z = problem.states(problem.pieces, k, c)[0]
+    z, v = problem.states(problem.pieces, k, c)
     s = problem.force_response(theta, z**3)
-    b, cov, p = block_regression(s, problem.nuisance_and_jacobian(theta, jac), r, n_blocks)
+    X = problem.nuisance_and_jacobian(theta, jac)
+    b, cov, p = _force_regression(s, X, r, n_blocks, bias, 3.0 * z * z, 0.0 * v, problem.keep)
     if not np.isfinite(cov[0, 0]):
         return CubicStiffness(0.0, 0.0, n_blocks - 1, 1.0, 0.0)
     sd = np.sqrt(cov[0, 0])
@@ -233,15 +294,18 @@ def local_rms(z, window):
     return np.sqrt((csum[hi] - csum[lo]) / (hi - lo))
 
 
-def amplitude_dependence(problem, theta, jac, r, n_blocks) -> AmplitudeDependence:
+def amplitude_dependence(problem, theta, jac, r, n_blocks, bias=None) -> AmplitudeDependence:
     """The two amplitude halves' k and c and the test of their difference, on the fitted `problem`."""
     k, c = np.exp(theta[:2])
     z = problem.states(problem.pieces, k, c)[0][problem.keep]
     amplitude = local_rms(z, AMPLITUDE_WINDOW / problem.h)
     high = amplitude > np.median(amplitude)
     w = np.where(high, 0.5, -0.5)
-    # r ~ -jac d theta: the difference of (ln k, ln c) between the halves is the coefficient of -jac w
-    b, cov, p = block_regression(-jac[:, :2] * w[:, None], problem.nuisance_and_jacobian(theta, jac), r, n_blocks)
+    # r ~ -jac d theta: the difference of (ln k, ln c) between the halves is the coefficient of -jac w; the
+    # noise in jac times w averages out over the two halves (sum of w = 0), that of the fit's columns does not
+    X = problem.nuisance_and_jacobian(theta, jac)
+    b, cov, p = block_regression(-jac[:, :2] * w[:, None], X, r, n_blocks,
+                                 bias_x=None if bias is None else bias.columns)
     if not np.all(np.isfinite(cov)):
         b, p = np.zeros(2), np.ones(2)
     m = problem.m
@@ -255,20 +319,27 @@ def amplitude_dependence(problem, theta, jac, r, n_blocks) -> AmplitudeDependenc
                                float(min(1.0, 2.0 * np.min(p))))
 
 
-def harmonic_distortion(problem, theta, jac, r, n_blocks) -> HarmonicDistortion:
+def harmonic_distortion(problem, theta, jac, r, n_blocks, bias=None) -> HarmonicDistortion:
     """The test of the residual for the responses to the restoring-force terms `DISTORTION_TERMS`."""
     k, c = np.exp(theta[:2])
     z, v = problem.states(problem.pieces, k, c)
     X = problem.nuisance_and_jacobian(theta, jac)
     terms, ts, ps = [], [], []
-    for name, term in DISTORTION_TERMS.items():
+    for name, (term, term_z, term_v) in DISTORTION_TERMS.items():
         s = problem.force_response(theta, term(z, v))
-        b, cov, p = block_regression(s, X, r, n_blocks)
+        b, cov, p = _force_regression(s, X, r, n_blocks, bias, term_z(z, v), term_v(z, v), problem.keep)
         sd = np.sqrt(cov[0, 0]) if np.isfinite(cov[0, 0]) else np.inf
         terms.append(name)
         ts.append(float(b[0] / sd) if sd > 0 else np.inf)
         ps.append(float(p[0]))
     return HarmonicDistortion(tuple(terms), tuple(ts), n_blocks - 1, float(min(1.0, len(ps) * min(ps))))
+
+
+def _force_regression(s, X, r, n_blocks, bias, phi_z, phi_v, keep):
+    if bias is None or bias.sd == 0:
+        return block_regression(s, X, r, n_blocks)
+    return block_regression(s, X, r, n_blocks, bias_s=np.array([bias.of_force(phi_z[keep], phi_v[keep])]),
+                            bias_x=bias.columns)
 
 
 def ljung_box(r, lags=LJUNG_BOX_LAGS) -> float:
@@ -283,8 +354,15 @@ def ljung_box(r, lags=LJUNG_BOX_LAGS) -> float:
     return float(stats.chi2.sf(q, lags))
 
 
-def diagnose(problem, theta, jac, r, n_blocks) -> Diagnostics:
-    """All model checks of the fitted output-error `problem` at `theta` (residual `r`, blocks of the intervals)."""
-    return Diagnostics(cubic_stiffness(problem, theta, jac, r, n_blocks),
-                       amplitude_dependence(problem, theta, jac, r, n_blocks),
-                       harmonic_distortion(problem, theta, jac, r, n_blocks), ljung_box(r), n_blocks)
+def diagnose(problem, theta, jac, r, n_blocks, trunk_noise=0.0, compensation_gradient=None) -> Diagnostics:
+    """All model checks of the fitted output-error `problem` at `theta` (residual `r`, blocks of the intervals).
+
+    `trunk_noise` is the trunk noise the fit compensated (m/s^2) and
+    `compensation_gradient` the gradient of that compensation in theta.
+    """
+    X = problem.nuisance_and_jacobian(theta, jac)
+    gradient = np.zeros(np.size(theta)) if compensation_gradient is None else compensation_gradient
+    bias = noise_bias(problem, theta, X.shape[1], trunk_noise, gradient)
+    return Diagnostics(cubic_stiffness(problem, theta, jac, r, n_blocks, bias),
+                       amplitude_dependence(problem, theta, jac, r, n_blocks, bias),
+                       harmonic_distortion(problem, theta, jac, r, n_blocks, bias), ljung_box(r), n_blocks)

@@ -200,6 +200,20 @@ class OutputError:
         forced, basis = self.simulate(theta)
         return np.column_stack([jac, basis] + ([forced] if self.gain else []))
 
+    def impulse_responses(self, theta):
+        """The pack's acceleration, the stretch and its rate after a unit trunk sample at lag 0: (lags, g, z, zdot)."""
+        k, c = np.exp(theta[:2])
+        decay_rate = float(Suspension(self.m, c, k).sigma)
+        # as in noise_gain: long enough for the response to decay below 1e-8 of its peak, both sides of the sample
+        half = int(min(max(64, math.ceil(20.0 / (decay_rate * self.h))), 20000))
+        if half not in self._impulses:
+            impulse = np.zeros(2 * half + 1)
+            impulse[half] = 1.0
+            self._impulses[half] = spline_pieces(impulse, 1.0 / self.h)
+        z, zdot = self.states(self._impulses[half], k, c)
+        row = self.maps(k, c)[2]
+        return np.arange(-half, half + 1), row[0] * z + row[1] * zdot, z, zdot
+
     def noise_gain(self, theta):
         """Sum of squares of the model's response to a unit sample of trunk acceleration, (1/1)."""
         k, c = np.exp(theta[:2])
@@ -403,7 +417,7 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
         raise ValueError(f"the pack signal fits the model only with a negative gain ({relative_gain:.3g}): "
                          f"one sensor is mounted upside down, the signals are not trunk and pack, or the records "
                          f"are misaligned by more than {MAX_SKEW_SAMPLES:g} samples (align them first)")
-    diagnostics = diagnose(problem, theta, jac, r, n_blocks)
+    diagnostics = diagnose(problem, theta, jac, r, n_blocks, noise_used, grad_c)
     notes.extend(diagnostics.notes())
     if alignment.note() is not None:
         notes.append(alignment.note())
