@@ -234,11 +234,14 @@ class OutputError:
 
 
 def prediction_error(fs, m, gain):
-    """The misalignment pre-check's judge: ``error(x, y)``, the relative RMS residual of the best design of the
-    coarse grid (`OutputError.grid_start`, no skew) predicting the pack record y from the trunk record x."""
+    """The misalignment pre-check's judge: ``error(x, y)``, the relative RMS residual of the plain output-error
+    fit (its skew within `MAX_SKEW_SAMPLES`) of the pack record y on the trunk record x; inf if it fails."""
     def error(x, y):
-        problem = OutputError(x, y, fs, m, gain=gain, skew=False)
-        r = problem.residual(np.log(problem.grid_start()))
+        problem = OutputError(x, y, fs, m, gain=gain, skew=True)
+        try:
+            r = _plain_fit(problem, *problem.grid_start())[2]
+        except ValueError:
+            return np.inf
         return float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2)))
     return error
 

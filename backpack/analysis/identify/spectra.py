@@ -199,7 +199,7 @@ def coherent_band(est, min_coherence, fs):
 #: Welch segment (a skew of a quarter segment costs a quarter of each segment's overlap of the records)
 MAX_LAG_FRACTION = 0.25
 #: the pre-check's grid of skews, in samples (then refined between the grid's points)
-LAG_GRID_STEP = 0.25
+LAG_GRID_STEP = 0.5
 #: the fewest coherent bins that determine a skew besides k / m and c / m
 MIN_ALIGNMENT_BINS = 8
 #: a skew beyond the fit's reach is taken out only if the aligned records are predicted with a relative RMS
