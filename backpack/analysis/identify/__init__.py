@@ -60,9 +60,28 @@ spectrum. The frequency method's intervals treat overlapping Welch bins as
 independent and ignore the window's leakage bias: they are marked
 indicative (``calibrated`` False) and `Identification.covers` refuses them.
 
-Is the model right? `diagnostics.cubic_stiffness` tests the residual for a
-cubic spring term (a score test, with the intervals' blocks); a p-value below
-`NONLINEAR_P` is a warning.
+Are the records aligned? Before the fit, `spectra.estimate_skew` estimates
+the skew between the sensors from the phase of H1, fitted with the
+transmissibility times a pure delay (not from the cross-correlation's peak,
+which the suspension's own phase lag moves). A skew the fit cannot reach
+(beyond `MAX_SKEW_SAMPLES` less half a sample) is taken out by whole samples
+when the output-error fit predicts the aligned records better by
+`MIN_ALIGNMENT_GAIN` than as recorded (a soft pack's skew is otherwise
+ambiguous by whole step periods); the fit then estimates the rest, and the
+reported skew is the total (`Identification.alignment`).
+
+Is the model right? `diagnostics` tests the residual, by score tests with
+the intervals' blocks, for what a linear suspension cannot produce: a cubic
+spring (`NONLINEAR_P`), a difference of k and c between the record's low-
+and high-amplitude halves (`AMPLITUDE_P`; the two halves' f_n and zeta are
+reported) and the harmonic distortion of other restoring-force terms
+(`DISTORTION_P`). The regressors are made of the noisy trunk, so each
+test takes off the trunk noise's expected share of its score (errors in
+variables, as the fit's bias compensation does). Any rejection is a warning;
+on a linear pack the three together flag at most `FAMILY_P` of records
+(Bonferroni), and the benchmark measures the rate. Whiteness is not tested:
+the trunk noise filtered by a correct model colours its residual, so a plain
+whiteness test rejects correct models (`Diagnostics.ljung_box_p` shows it).
 
 All intervals are in ln k and ln c, so they are positive, and f_n and zeta,
 linear in ln k and ln c, inherit them exactly.
@@ -91,8 +110,9 @@ References
    Identification. Springer. doi:10.1007/978-3-319-75001-9
 
 The subpackage's modules: `result` (the result and its intervals),
-`spectra` (Welch H1, the trunk noise estimate and the input checks),
-`frequency_fit`, `output_error`, `diagnostics` (the cubic-spring test),
+`spectra` (Welch H1, the trunk noise estimate, the input checks and the
+misalignment pre-check),
+`frequency_fit`, `output_error`, `diagnostics` (the model checks),
 `numdiff` (the finite differences the fits use),
 `__main__` (``python -m backpack.analysis.identify FILE --mass 5 --mass-sd 0.05``, reading a
 user's recording with `backpack.inputs.recordings`)
@@ -104,12 +124,15 @@ from ...core.simulate import pack_acceleration
 from . import truth
 from .frequency_fit import identify_frequency
 from .output_error import BLOCK_DECAY_TIMES, MAX_SKEW_SAMPLES, MIN_BLOCKS, N_BLOCKS, identify_time
-from .diagnostics import NONLINEAR_P, CubicStiffness
+from .diagnostics import (AMPLITUDE_P, DISTORTION_P, FAMILY_P, NONLINEAR_P, AmplitudeDependence, CubicStiffness,
+                          Diagnostics, HarmonicDistortion)
 from .result import CONFIDENCE, MIN_BAND_POWER, PARAMETERS, Identification, IdentificationWarning
-from .spectra import (MIN_PERIODS, NOISE_BAND, NYQUIST_FRACTION, TransferEstimate, estimate_trunk_noise,
-                      transfer_function)
+from .spectra import (MIN_ALIGNMENT_GAIN, MIN_PERIODS, NOISE_BAND, NYQUIST_FRACTION, Alignment, TransferEstimate,
+                      estimate_skew, estimate_trunk_noise, transfer_function)
 
-__all__ = ["BLOCK_DECAY_TIMES", "CONFIDENCE", "CubicStiffness", "Identification", "IdentificationWarning",
-           "MAX_SKEW_SAMPLES", "MIN_BAND_POWER", "MIN_BLOCKS", "MIN_PERIODS", "NOISE_BAND", "NONLINEAR_P",
-           "NYQUIST_FRACTION", "N_BLOCKS", "PARAMETERS", "TransferEstimate", "estimate_trunk_noise",
-           "identify_frequency", "identify_time", "pack_acceleration", "transfer_function", "truth"]
+__all__ = ["AMPLITUDE_P", "Alignment", "AmplitudeDependence", "BLOCK_DECAY_TIMES", "CONFIDENCE", "CubicStiffness",
+           "DISTORTION_P", "Diagnostics", "FAMILY_P", "HarmonicDistortion", "Identification",
+           "IdentificationWarning", "MAX_SKEW_SAMPLES", "MIN_ALIGNMENT_GAIN", "MIN_BAND_POWER", "MIN_BLOCKS",
+           "MIN_PERIODS", "NOISE_BAND", "NONLINEAR_P", "NYQUIST_FRACTION", "N_BLOCKS", "PARAMETERS",
+           "TransferEstimate", "estimate_skew", "estimate_trunk_noise", "identify_frequency", "identify_time",
+           "pack_acceleration", "transfer_function", "truth"]

@@ -3,8 +3,9 @@
 FILE is a two-acceleration CSV (`backpack.identify.files`); with
 ``--pack-file`` FILE is the trunk's accelerometer export and the option the
 pack's. Prints f_n, zeta, k and c with their 95 % intervals, the fitted
-sensor gain and skew, the trunk noise used, the cubic-spring check and every
-warning; ``--figure`` writes the measured and fitted pack acceleration.
+sensor gain and skew (with the misalignment pre-check's estimate), the trunk
+noise used, the model checks and every warning; ``--figure`` writes the
+measured and fitted pack acceleration.
 """
 from __future__ import annotations
 
@@ -16,7 +17,9 @@ import numpy as np
 
 from . import CONFIDENCE, IdentificationWarning, identify_time
 from ...inputs.recordings import read_accelerometer_pair, read_pair_csv
+from .diagnostics import AMPLITUDE_P, DISTORTION_P, FAMILY_P, NONLINEAR_P
 from .output_error import TRIM
+from .spectra import shifted
 
 
 def parse(argv):
@@ -42,24 +45,47 @@ def report(r) -> str:
         lines.append(f"  {name:5s} {getattr(r, name):10.4g}   [{lo:.4g}, {hi:.4g}] {unit}")
     lines.append(f"pack sensor gain relative to the trunk's: {r.gain:.4f}")
     lines.append(f"skew (pack samples after the trunk's): {1e3 * r.skew:.2f} +- {1e3 * r.skew_sd:.2f} ms")
+    a = r.alignment
+    if a is not None:
+        estimate = "undetermined" if np.isnan(a.skew) else f"{1e3 * a.skew:.3g} ms"
+        lines.append(f"misalignment pre-check: skew {estimate} ({a.status}; {a.shift} whole samples taken out)")
     lines.append(f"trunk noise compensated: {r.trunk_noise:.3g} m/s^2")
-    c = r.nonlinearity
-    lines.append(f"cubic-spring check: k3 = {c.k3:.3g} N/m^3, p = {c.p_value:.2g} "
-                 f"({'linear model rejected' if c.flagged else 'no evidence against the linear model'})")
+    lines.extend(checks(r.diagnostics))
     lines.append(f"relative residual {r.residual:.3g}, coherent band {r.band[0]:.3g} to {r.band[1]:.3g} Hz")
     for note in r.notes:
         lines.append(f"warning: {note}")
     return "\n".join(lines)
 
 
-def draw(r, pack, path):
+def checks(d) -> list:
+    """The printed lines of the model checks (`diagnostics.Diagnostics`)."""
+    def verdict(test):
+        return "linear model rejected" if test.flagged else "no evidence against the linear model"
+
+    c, a, h = d.cubic, d.amplitude, d.distortion
+    return [f"model checks ({d.n_blocks} blocks; a linear pack is flagged by one of them in at most "
+            f"{100 * FAMILY_P:g} % of records):",
+            f"  cubic-spring check: k3 = {c.k3:.3g} N/m^3, p = {c.p_value:.2g} (threshold {NONLINEAR_P:g}): {verdict(c)}",
+            f"  amplitude: low half (RMS stretch {1e3 * a.rms_low:.3g} mm) f_n = {a.f_n_low:.4g} Hz, "
+            f"zeta = {a.zeta_low:.3g}; high half ({1e3 * a.rms_high:.3g} mm) f_n = {a.f_n_high:.4g} Hz, "
+            f"zeta = {a.zeta_high:.3g}; p = {a.p_value:.2g} (threshold {AMPLITUDE_P:g}): {verdict(a)}",
+            f"  harmonic distortion: strongest term {h.strongest}, p = {h.p_value:.2g} (threshold {DISTORTION_P:g}, "
+            f"over {', '.join(h.terms)}): {verdict(h)}",
+            f"  whiteness (plain Ljung-Box, not a check: the trunk noise filtered by a correct model colours "
+            f"its residual): p = {d.ljung_box_p:.2g}"]
+
+
+def draw(r, trunk, pack, path):
     import matplotlib
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    # the fit leaves TRIM samples out at each end (room for the skew) and removes the mean
-    t = (TRIM + np.arange(r.fitted.size)) / r.fs
-    measured = (pack - pack.mean())[TRIM:TRIM + r.fitted.size]
+    # the pre-check may have taken whole samples of skew out; the fit leaves TRIM samples out at each end
+    # (room for the skew) and removes the mean
+    shift = r.alignment.shift if r.alignment is not None else 0
+    _, pack = shifted(trunk - trunk.mean(), pack - pack.mean(), shift)
+    t = (max(shift, 0) + TRIM + np.arange(r.fitted.size)) / r.fs
+    measured = pack[TRIM:TRIM + r.fitted.size]
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
     top.plot(t, measured, lw=0.8, label="measured pack")
     top.plot(t, r.fitted, lw=0.8, label="fitted model")
@@ -87,7 +113,7 @@ def main(argv=None) -> int:
     print(f"source: {rec.source}")
     print(report(r))
     if args.figure:
-        draw(r, rec.pack, args.figure)
+        draw(r, rec.trunk, rec.pack, args.figure)
         print(f"figure: {args.figure}")
     return 0
 

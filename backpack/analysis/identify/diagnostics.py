@@ -15,7 +15,8 @@ t on blocks - 1 degrees of freedom (`block_regression`).
    x'' = -(k z + c z' + k3 z^3) / m). Flagged when p < `NONLINEAR_P`.
 2. `amplitude_dependence`: do the record's high-amplitude stretches follow
    another k and c than its low-amplitude ones? The samples are split at the
-   median of the stretch's local RMS (over `AMPLITUDE_WINDOW` seconds); the
+   median of the stretch's local RMS (a Hann window of `AMPLITUDE_WINDOW`
+   seconds); the
    regressors are the Jacobian's columns of ln k and ln c times +1/2 on the
    high half and -1/2 on the low one, so that their coefficients are the
    differences of ln k and ln c between the halves (one Gauss-Newton step
@@ -70,8 +71,9 @@ AMPLITUDE_P = 0.01
 DISTORTION_P = 0.01
 #: bound on the family-wise false-alarm rate of the three tests on a linear pack (Bonferroni)
 FAMILY_P = NONLINEAR_P + AMPLITUDE_P + DISTORTION_P
-#: the window of the stretch's local RMS that splits a record into its low- and high-amplitude halves, s
-AMPLITUDE_WINDOW = 1.0
+#: the (Hann) window of the stretch's local RMS that splits a record into its low- and high-amplitude
+#: halves, s: several step periods, so that the split follows the gait's amplitude, not its cycle
+AMPLITUDE_WINDOW = 2.0
 #: the restoring-force terms of the harmonic-distortion test, as functions of the stretch z and its rate v,
 #: with their derivatives in z and v (which carry the trunk noise into the regressor, `noise_bias`)
 DISTORTION_TERMS = {
@@ -285,13 +287,14 @@ def cubic_stiffness(problem, theta, jac, r, n_blocks, bias=None) -> CubicStiffne
 
 
 def local_rms(z, window):
-    """RMS of `z` over a centred moving window of `window` samples (shorter at the ends)."""
-    window = max(int(window), 1)
-    csum = np.concatenate([[0.0], np.cumsum(z * z)])
-    i = np.arange(z.size)
-    lo = np.clip(i - window // 2, 0, z.size)
-    hi = np.clip(lo + window, 0, z.size)
-    return np.sqrt((csum[hi] - csum[lo]) / (hi - lo))
+    """RMS of `z` under a centred Hann window of `window` samples (renormalised where it overhangs the ends).
+
+    A Hann window rather than a boxcar: a boxcar that spans a fractional number of the gait's periods lets
+    the local RMS ripple with the signal itself and can even rank a record's samples backwards.
+    """
+    weights = np.hanning(max(int(window), 3) + 2)[1:-1]
+    power = np.convolve(z * z, weights, mode="same") / np.convolve(np.ones(z.size), weights, mode="same")
+    return np.sqrt(power)
 
 
 def amplitude_dependence(problem, theta, jac, r, n_blocks, bias=None) -> AmplitudeDependence:

@@ -77,12 +77,20 @@ class Identification:
         How much later than the trunk's the pack sensor takes its samples,
         and its standard error, s (0 when not fitted).
     nonlinearity : CubicStiffness or None
-        ``"time"``: the test of the residual for a cubic spring
-        (`backpack.identify.diagnostics`).
+        ``"time"``: the test of the residual for a cubic spring, the first of
+        `diagnostics` (`backpack.analysis.identify.diagnostics`).
     calibrated : bool
         Whether the intervals are calibrated (their coverage measured against
         an independent simulator, `tests/benchmark_identify.py`). The
         frequency method's are indicative only: `covers` refuses them.
+    diagnostics : Diagnostics or None
+        ``"time"``: the model checks (cubic spring, amplitude dependence with
+        the two halves' f_n and zeta, harmonic distortion; ``flagged`` if any
+        rejects the linear model) and the plain whiteness test, shown only.
+    alignment : Alignment or None
+        ``"time"``: the misalignment pre-check (`spectra.estimate_skew`): its
+        estimate of the skew and the whole samples taken out before the fit
+        (included in `skew`).
 
     Examples
     --------

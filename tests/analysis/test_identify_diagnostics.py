@@ -1,0 +1,247 @@
+"""The identification's model checks and its misalignment pre-check, against independent experiments."""
+import warnings
+
+import numpy as np
+import pytest
+from scipy import signal, stats
+
+from backpack.analysis.identify import (AMPLITUDE_P, DISTORTION_P, FAMILY_P, MAX_SKEW_SAMPLES, NONLINEAR_P,
+                                        IdentificationWarning, estimate_skew, identify_time, truth)
+from backpack.analysis.identify.diagnostics import block_regression, ljung_box, local_rms, noise_bias
+from backpack.analysis.identify.output_error import OutputError
+from test_identify_experiment import C, FS, K, M, record, walking_trunk
+
+
+@pytest.fixture(scope="module")
+def trunk():
+    return walking_trunk()
+
+
+@pytest.fixture(scope="module")
+def motion(trunk):
+    return truth.pack_motion(trunk, FS, M, C, K)
+
+
+def fit(exp, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", IdentificationWarning)
+        return identify_time(exp.trunk, exp.pack, FS, M, **kwargs)
+
+
+def restoring_motion(trunk, force, rate=truth.INTERNAL_RATE):
+    """(t, trunk, pack accelerations) at `rate` for m z'' + c z' + k z + force(z, z') = -m a(t), from rest.
+
+    The construction of `truth.pack_motion` (the trunk resampled band-limited,
+    classical RK4 with the midpoints from a resample at twice the rate), for
+    any restoring force: shares no code with the fit.
+    """
+    mean_free = trunk - trunk.mean()
+    factor = int(round(rate / FS))
+    a = signal.resample(mean_free, trunk.size * factor)
+    a2 = signal.resample(mean_free, 2 * a.size)
+    h = 1.0 / rate
+
+    def rate_of(z, v, acc):
+        return v, -(K * z + C * v + force(z, v)) / M - acc
+
+    z = np.zeros(a.size)
+    v = np.zeros(a.size)
+    zi = vi = 0.0
+    for i in range(a.size - 1):
+        a0, ah, a1 = a2[2 * i], a2[2 * i + 1], a2[2 * i + 2]
+        k1 = rate_of(zi, vi, a0)
+        k2 = rate_of(zi + 0.5 * h * k1[0], vi + 0.5 * h * k1[1], ah)
+        k3 = rate_of(zi + 0.5 * h * k2[0], vi + 0.5 * h * k2[1], ah)
+        k4 = rate_of(zi + h * k3[0], vi + h * k3[1], a1)
+        zi += h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+        vi += h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+        z[i + 1], v[i + 1] = zi, vi
+    return np.arange(a.size) * h, a, -(K * z + C * v + force(z, v)) / M
+
+
+# -- the model checks ----------------------------------------------------------------------
+
+def test_the_levels_are_stated_and_bound_the_family():
+    assert FAMILY_P == pytest.approx(NONLINEAR_P + AMPLITUDE_P + DISTORTION_P) and FAMILY_P <= 0.05
+
+
+def test_a_linear_pack_is_not_flagged(trunk, motion):
+    # 6 seeds at 20 and 10 dB with the sensor errors of an experiment: the family flags a linear pack in at most
+    # FAMILY_P = 3 % of records, so 12 clean records are expected (P(any flagged) <= 1 - 0.97^12 = 31 % at the
+    # bound; the benchmark measures about 2 %, 1 - 0.98^12 = 22 %: these seeds are clean)
+    for snr in (20.0, 10.0):
+        for seed in range(6):
+            r = fit(record(trunk, motion, seed=seed, snr=snr, gain=1.02, delay=0.004))
+            d = r.diagnostics
+            assert not d.flagged, (snr, seed, [t.p_value for t in d.tests])
+            assert not any("linear model does not fit" in note for note in r.notes)
+
+
+def test_a_stiffening_spring_is_flagged_with_its_amplitude_dependence(trunk):
+    # k3 = 2e7 N/m^3 stiffens this pack by ~10 % at its RMS stretch: every check that looks at amplitude sees it
+    r = fit(record(trunk, truth.pack_motion(trunk, FS, M, C, K, k3=2e7)))
+    d = r.diagnostics
+    assert d.flagged and d.cubic.flagged and d.cubic.k3 > 0
+    a = d.amplitude
+    assert a.flagged and a.f_n_high > a.f_n_low and a.rms_high > a.rms_low and a.k_ratio > 1
+    assert any("high-amplitude half" in note for note in r.notes)
+    assert any("cubic spring term" in note for note in r.notes)
+
+
+def test_the_cubic_check_alone_sees_a_spring_the_amplitude_split_misses(trunk):
+    # k3 = 1.5e6 N/m^3 (~1 % stiffening): the score test on z^3 uses the whole waveform and flags it, the
+    # amplitude halves differ by less than their uncertainty
+    r = fit(record(trunk, truth.pack_motion(trunk, FS, M, C, K, k3=1.5e6)))
+    assert r.diagnostics.cubic.flagged and not r.diagnostics.amplitude.flagged
+    assert r.nonlinearity is r.diagnostics.cubic
+
+
+@pytest.mark.parametrize("term, force", [
+    ("z^2", lambda z, v: 5e3 * z * z),                  # an asymmetric spring: 5 % stiffer in compression at 1 cm
+    ("z'|z'|", lambda z, v: 60.0 * v * np.abs(v)),      # quadratic (drag) damping
+])
+def test_harmonic_distortion_of_other_restoring_forces(trunk, term, force):
+    r = fit(record(trunk, restoring_motion(trunk, force)))
+    h = r.diagnostics.distortion
+    assert h.flagged and h.strongest == term, (h.terms, h.t, h.p_value)
+    assert any("harmonic distortion" in note for note in r.notes)
+
+
+def test_a_correct_models_residual_is_not_white(trunk, motion):
+    # the argument for not testing whiteness, shown: with trunk noise, the residual of the true model (linear,
+    # fitted, not flagged) fails the plain Ljung-Box test, because the trunk noise filtered by the model colours it;
+    # without trunk noise (white pack noise only) the same test passes
+    noisy = fit(record(trunk, motion, snr=20.0))
+    assert not noisy.diagnostics.flagged and noisy.diagnostics.ljung_box_p < 1e-6
+    quiet = truth.record(motion, FS, trunk.size, seed=3, pack_sensor=truth.Sensor(snr=20.0))
+    clean_trunk = fit(quiet, trunk_noise=0)
+    assert clean_trunk.diagnostics.ljung_box_p > 0.01
+
+
+def test_the_trunk_noise_share_of_a_score_matches_a_monte_carlo(trunk, motion):
+    # the errors-in-variables share -sd^2 (C_z sum phi_z + C_v sum phi_v) of the product of a regressor with the
+    # model's residual, against its definition: the mean over draws of white trunk noise e of
+    # s(x + e) . (-G e), s the response to z^3 of the noisy trunk; 400 draws give a standard error of 5 %, and the
+    # formula drops terms of second order in the noise (1 % at this level): 4 standard errors
+    x0 = trunk - trunk.mean()
+    y = np.zeros_like(x0)
+    theta = np.log([K, C])
+    sd = 0.1 * x0.std()
+    base = OutputError(x0, y, FS, M, gain=False, skew=False)
+    z0 = base.states(base.pieces, K, C)[0]
+    expected = noise_bias(base, theta, 1, sd, np.zeros(2)).of_force(3.0 * z0[base.keep] ** 2, 0.0 * z0[base.keep])
+    rng = np.random.default_rng(7)
+    products = []
+    for _ in range(400):
+        e = sd * rng.standard_normal(x0.size)
+        noisy = OutputError(x0 + e, y, FS, M, gain=False, skew=False)
+        z = noisy.states(noisy.pieces, K, C)[0]
+        residual = -noisy.output(noisy.pieces_of(e), K, C)[noisy.keep]
+        products.append(noisy.force_response(theta, z**3) @ residual)
+    products = np.array(products)
+    assert expected < 0
+    assert abs(products.mean() - expected) < 4 * products.std() / np.sqrt(products.size) + 0.01 * abs(expected)
+
+
+def test_block_regression_is_least_squares_and_its_t_test_is_calibrated():
+    rng = np.random.default_rng(2)
+    n, blocks = 2000, 10
+    X = np.column_stack([np.ones(n), np.sin(np.arange(n) / 30.0)])
+    S = np.cos(np.arange(n) / 7.0) + 0.3 * rng.standard_normal(n)
+    r = 0.2 * S + X @ [0.5, -1.0] + rng.standard_normal(n)
+    # Frisch-Waugh-Lovell: the coefficient on S made orthogonal to X is that of the full least-squares fit
+    b = block_regression(S, X, r, blocks)[0]
+    assert b[0] == pytest.approx(np.linalg.lstsq(np.column_stack([S, X]), r, rcond=None)[0][0], rel=1e-10)
+    # on white residuals the block t test rejects at its level: 2000 nulls at 5 %, 3 binomial standard errors
+    p = np.array([block_regression(S, X, rng.standard_normal(n), blocks)[2][0] for _ in range(2000)])
+    assert abs(np.mean(p < 0.05) - 0.05) < 3 * np.sqrt(0.05 * 0.95 / p.size)
+
+
+def test_ljung_box_is_calibrated_and_sees_colour():
+    rng = np.random.default_rng(4)
+    p = np.array([ljung_box(rng.standard_normal(1000)) for _ in range(1000)])
+    # chi-square on 20 lags is asymptotic: within 3 binomial standard errors of 5 % at n = 1000
+    assert abs(np.mean(p < 0.05) - 0.05) < 3 * np.sqrt(0.05 * 0.95 / p.size)
+    coloured = signal.lfilter([1.0], [1.0, -0.3], rng.standard_normal(1000))
+    assert ljung_box(coloured) < 1e-6
+
+
+def test_local_rms_is_the_hann_weighted_rms():
+    z = np.random.default_rng(1).standard_normal(101)
+    w = np.hanning(13)[1:-1]              # 11 points, centred
+    expected = []
+    for i in range(z.size):
+        j = np.arange(i - 5, i + 6)
+        inside = (j >= 0) & (j < z.size)
+        expected.append(np.sqrt(np.sum(w[inside] * z[j[inside]] ** 2) / np.sum(w[inside])))
+    np.testing.assert_allclose(local_rms(z, 11), expected, rtol=1e-12)
+    # a sinusoid's local RMS is flat over whole and fractional periods alike: the split cannot follow the cycle
+    t = np.arange(2000)
+    flat = local_rms(np.sin(2 * np.pi * t / 26.3), 100)[100:-100]
+    assert np.ptp(flat) < 0.01 * flat.mean()
+
+
+# -- the misalignment pre-check ------------------------------------------------------------
+
+@pytest.mark.parametrize("samples", [1, 5, -5, 50])
+def test_a_misalignment_is_estimated_and_taken_out(trunk, motion, samples):
+    skew = samples / FS
+    exp = record(trunk, motion, delay=skew)
+    x, y = exp.trunk - exp.trunk.mean(), exp.pack - exp.pack.mean()
+    # the phase fit resolves a small fraction of a sample on this record (20 dB): 0.2 samples is a wide margin
+    assert estimate_skew(x, y, FS).skew == pytest.approx(skew, abs=0.2 / FS)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IdentificationWarning)
+        r = identify_time(exp.trunk, exp.pack, FS, M)
+    beyond = abs(samples) > MAX_SKEW_SAMPLES - 0.5
+    assert r.alignment.status == ("aligned" if beyond else "within the fit")
+    assert r.alignment.shift == (samples if beyond else 0)
+    assert any("misaligned" in str(w.message) for w in caught) == beyond
+    # the total skew, whole samples and the fitted rest, as the fit resolves a skew within its reach
+    assert r.skew == pytest.approx(skew, abs=1.5e-3)
+    assert r.covers("k", K) and r.covers("zeta", C / (2 * np.sqrt(K * M))) and not r.diagnostics.flagged
+
+
+def test_the_cross_correlation_peak_is_not_the_skew(trunk, motion):
+    # the reason for the phase fit: with no skew at all, the pack's acceleration peaks in correlation with the
+    # trunk's some samples late, by the suspension's own phase lag
+    exp = record(trunk, motion)
+    x, y = exp.trunk - exp.trunk.mean(), exp.pack - exp.pack.mean()
+    lags = np.arange(-10, 11)
+    peak = lags[np.argmax([np.dot(x[10:-10], np.roll(y, -lag)[10:-10]) for lag in lags])]
+    assert peak >= 2 and abs(estimate_skew(x, y, FS).skew) < 0.2 / FS
+
+
+def test_without_a_judge_the_pre_check_only_reports(trunk, motion):
+    exp = record(trunk, motion, delay=5 / FS)
+    x, y = exp.trunk - exp.trunk.mean(), exp.pack - exp.pack.mean()
+    a = estimate_skew(x, y, FS, max_skew_samples=1.5)
+    assert a.shift == 0 and a.status == "not confirmed" and a.skew == pytest.approx(0.1, abs=0.2 / FS)
+
+
+def test_swapped_signals_end_in_warnings(trunk, motion):
+    exp = record(trunk, motion)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IdentificationWarning)
+        try:
+            r = identify_time(exp.pack, exp.trunk, FS, M)
+        except ValueError as exc:
+            assert "trunk" in str(exc)
+        else:
+            # the pack does not follow the trunk as a suspended mass would: the model checks reject the fit
+            assert r.diagnostics.flagged and not r.covers("k", K)
+            assert any("does not fit" in str(w.message) for w in caught)
+
+
+def test_unrelated_signals_leave_the_alignment_unchecked(trunk):
+    other = np.random.default_rng(5).standard_normal(trunk.size)
+    a = estimate_skew(trunk - trunk.mean(), other - other.mean(), FS)
+    assert a.status == "undetermined" and np.isnan(a.skew) and a.shift == 0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IdentificationWarning)
+        try:
+            identify_time(trunk, other, FS, M)
+        except ValueError as exc:
+            assert "trunk" in str(exc)
+        else:
+            assert any("alignment of the records could not be checked" in str(w.message) for w in caught)
