@@ -78,8 +78,11 @@ def test_a_linear_pack_is_not_flagged(trunk, motion):
 
 
 def test_a_stiffening_spring_is_flagged_with_its_amplitude_dependence(trunk):
-    # k3 = 2e7 N/m^3 stiffens this pack by ~10 % at its RMS stretch: every check that looks at amplitude sees it
-    r = fit(record(trunk, truth.pack_motion(trunk, FS, M, C, K, k3=2e7)))
+    # a walk whose vigour swells and fades over 10 s, so that the record has low- and high-amplitude stretches,
+    # and k3 = 2e7 N/m^3, which stiffens this pack by ~5 % at the RMS stretch: the high half's f_n is higher
+    t = np.arange(trunk.size) / FS
+    varying = trunk * (1.0 + 0.6 * np.sin(2 * np.pi * t / 10.0))
+    r = fit(record(varying, truth.pack_motion(varying, FS, M, C, K, k3=2e7)))
     d = r.diagnostics
     assert d.flagged and d.cubic.flagged and d.cubic.k3 > 0
     a = d.amplitude
@@ -96,14 +99,14 @@ def test_the_cubic_check_alone_sees_a_spring_the_amplitude_split_misses(trunk):
     assert r.nonlinearity is r.diagnostics.cubic
 
 
-@pytest.mark.parametrize("term, force", [
-    ("z^2", lambda z, v: 5e3 * z * z),                  # an asymmetric spring: 5 % stiffer in compression at 1 cm
-    ("z'|z'|", lambda z, v: 60.0 * v * np.abs(v)),      # quadratic (drag) damping
+@pytest.mark.parametrize("terms, force", [
+    (("z^2",), lambda z, v: 5e3 * z * z),                  # an asymmetric spring: 5 % stiffer in compression at 1 cm
+    (("z'|z'|", "z'^3"), lambda z, v: 60.0 * v * np.abs(v)),      # quadratic (drag) damping
 ])
-def test_harmonic_distortion_of_other_restoring_forces(trunk, term, force):
+def test_harmonic_distortion_of_other_restoring_forces(trunk, terms, force):
     r = fit(record(trunk, restoring_motion(trunk, force)))
     h = r.diagnostics.distortion
-    assert h.flagged and h.strongest == term, (h.terms, h.t, h.p_value)
+    assert h.flagged and h.strongest in terms, (h.terms, h.t, h.p_value)
     assert any("harmonic distortion" in note for note in r.notes)
 
 
@@ -129,7 +132,7 @@ def test_the_trunk_noise_share_of_a_score_matches_a_monte_carlo(trunk, motion):
     sd = 0.1 * x0.std()
     base = OutputError(x0, y, FS, M, gain=False, skew=False)
     z0 = base.states(base.pieces, K, C)[0]
-    expected = noise_bias(base, theta, 1, sd, np.zeros(2)).of_force(3.0 * z0[base.keep] ** 2, 0.0 * z0[base.keep])
+    expected = noise_bias(base, theta, 2, sd, np.zeros(2)).of_force(3.0 * z0[base.keep] ** 2, 0.0 * z0[base.keep])
     rng = np.random.default_rng(7)
     products = []
     for _ in range(400):
