@@ -201,8 +201,11 @@ def test_interval_wider_than_the_estimate_warns():
     t, trunk = gait_trunk(seconds=15.0, seed=2)
     pack = pack_acceleration(trunk, FS, M, C, K)
     noisy = pack + 3.0 * np.abs(pack).std() * np.random.default_rng(2).standard_normal(t.size)
-    with pytest.warns(IdentificationWarning, match="is wider than the estimate"):
+    # other warnings may come with it (this noise also hides the records' alignment)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", IdentificationWarning)
         identify_time(trunk, noisy, FS, M)
+    assert any("is wider than the estimate" in str(w.message) for w in caught)
 
 
 @pytest.mark.parametrize("kwargs, message", [

@@ -346,8 +346,6 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
         When the best skew lies at the search's edge: the records are
         misaligned by more than the pre-check resolves.
     """
-    from scipy import optimize
-
     coarse = _coarse_skew(x, y, fs)
     x_c, y_c = shifted(x, y, coarse)
     est = transfer_function(x_c, y_c, fs)
@@ -368,10 +366,15 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
         raise ValueError(
             f"the records are misaligned by {(coarse + grid[best]) / fs:.3g} s or more, beyond what the misalignment "
             f"pre-check resolves (+-{reach / fs:.3g} s around its coarse estimate {coarse / fs:.3g} s): align them first")
-    sol = optimize.minimize_scalar(lambda q: float(_delay_misfit(h1, w, sd, q / fs)[0][0]),
-                                   bounds=(grid[best] - LAG_GRID_STEP, grid[best] + LAG_GRID_STEP), method="bounded",
-                                   options=dict(xatol=1e-3))
-    skew = float(sol.x) + coarse
+    # refined on a grid of a fiftieth of the step around the best point, then by the parabola through the
+    # finest minimum and its neighbours
+    fine = grid[best] + np.linspace(-LAG_GRID_STEP, LAG_GRID_STEP, 101)
+    fine_misfit = _delay_misfit(h1, w, sd, fine / fs)[0]
+    j = int(np.clip(np.argmin(fine_misfit), 1, fine.size - 2))
+    left, middle, right = fine_misfit[j - 1:j + 2]
+    curvature = left - 2.0 * middle + right
+    offset = 0.5 * (left - right) / curvature if np.isfinite(curvature) and curvature > 0 else 0.0
+    skew = float(fine[j] + np.clip(offset, -1.0, 1.0) * (fine[1] - fine[0])) + coarse
     if max_skew_samples is None or abs(skew) <= max_skew_samples:
         return Alignment(skew / fs, 0, "within the fit", float(fs), int(sel.sum()))
     shift = int(round(skew))
