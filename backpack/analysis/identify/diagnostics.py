@@ -16,13 +16,12 @@ t on blocks - 1 degrees of freedom (`block_regression`).
 2. `amplitude_dependence`: do the record's high-amplitude stretches follow
    another k and c than its low-amplitude ones? The samples are split at the
    median of the stretch's local RMS (a Hann window of `AMPLITUDE_WINDOW`
-   seconds); the
-   regressors are the Jacobian's columns of ln k and ln c times +1/2 on the
-   high half and -1/2 on the low one, so that their coefficients are the
-   differences of ln k and ln c between the halves (one Gauss-Newton step
-   from the fit: the two halves' f_n and zeta). A stiffening spring gives
-   the high half the higher f_n. Flagged when the smaller of the two p-values,
-   doubled (Bonferroni), is below `AMPLITUDE_P`.
+   seconds); the regressors are the Jacobian's columns of ln k and ln c
+   times +1/2 on the high half and -1/2 on the low one, so that their
+   coefficients are the differences of ln k and ln c between the halves (one
+   Gauss-Newton step from the fit: the two halves' f_n and zeta). A
+   stiffening spring gives the high half the higher f_n. Flagged when the
+   smaller of the two p-values, doubled (Bonferroni), is below `AMPLITUDE_P`.
 3. `harmonic_distortion`: the terms of a restoring force polynomial in z and
    z' up to the third degree, besides the linear ones and k3 z^3, that a pack
    strap or damper plausibly has (`DISTORTION_TERMS`: an asymmetric spring z^2,
@@ -32,6 +31,14 @@ t on blocks - 1 degrees of freedom (`block_regression`).
    cannot produce from the trunk's motion (the restoring-force view of Masri &
    Caughey 1979; Worden & Tomlinson 2001, Ch. 6). Flagged when the smallest
    p-value times the number of terms (Bonferroni) is below `DISTORTION_P`.
+
+Errors in variables. The regressors are made of the stretch of the noisy
+trunk record, and the same noise, filtered by the model, is in the residual:
+on a correct model their product has a mean, proportional to the record's
+length, which made the tests flag linear packs at low SNR. Each test takes
+off that expected share (`noise_bias`, from the model's impulse responses
+and the trunk noise the fit compensated), and that of the fit's own columns,
+which the bias compensation sets.
 
 Whiteness is not tested, on purpose. The residual of a correct model is the
 pack sensor's noise minus the trunk sensor's noise filtered by the model
