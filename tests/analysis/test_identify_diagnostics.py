@@ -248,3 +248,19 @@ def test_unrelated_signals_leave_the_alignment_unchecked(trunk):
             assert "trunk" in str(exc)
         else:
             assert any("alignment of the records could not be checked" in str(w.message) for w in caught)
+
+
+def test_the_command_prints_the_checks_and_the_alignment(tmp_path, trunk, motion):
+    import subprocess
+    import sys
+    from test_identify_experiment import write_pair
+
+    exp = record(trunk, motion, delay=5 / FS)
+    path = write_pair(tmp_path / "walk.csv", exp.trunk, exp.pack)
+    out = subprocess.run([sys.executable, "-m", "backpack.analysis.identify", str(path), "--mass", str(M),
+                          "--figure", str(tmp_path / "fit.png")], capture_output=True, text=True, check=True).stdout
+    assert "misalignment pre-check: skew 100 ms (aligned; 5 whole samples taken out)" in out
+    for words in ("model checks", "cubic-spring check", "amplitude: low half", "harmonic distortion",
+                  "whiteness (plain Ljung-Box, not a check", "warning: the records were misaligned"):
+        assert words in out
+    assert (tmp_path / "fit.png").stat().st_size > 1000
