@@ -222,6 +222,21 @@ def test_without_a_judge_the_pre_check_only_reports(trunk, motion):
     assert a.shift == 0 and a.status == "not confirmed" and a.skew == pytest.approx(0.1, abs=0.2 / FS)
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(max_skew_samples=-1.0), "`max_skew_samples` must be non-negative"),
+    (dict(min_coherence=1.5), "`min_coherence`"),
+])
+def test_pre_check_bad_options(trunk, motion, kwargs, message):
+    exp = record(trunk, motion)
+    with pytest.raises(ValueError, match=message):
+        estimate_skew(exp.trunk, exp.pack, FS, **kwargs)
+
+
+def test_pre_check_checks_its_records(trunk):
+    with pytest.raises(ValueError, match="`trunk` has 2200 samples but `pack` has 2199"):
+        estimate_skew(trunk, trunk[:-1], FS)
+
+
 def test_swapped_signals_end_in_warnings(trunk, motion):
     exp = record(trunk, motion)
     with warnings.catch_warnings(record=True) as caught:

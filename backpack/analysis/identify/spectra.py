@@ -325,8 +325,9 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
 
     Parameters
     ----------
-    x, y : ndarray
-        Mean-free trunk and pack accelerations (`prepare`).
+    x, y : array_like, shape (n,)
+        Trunk and pack accelerations, m/s^2, checked as `identify_time`
+        checks them (means removed).
     fs : float
         Sampling rate, Hz.
     min_coherence : float, optional
@@ -340,12 +341,22 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
         beyond `max_skew_samples` is taken out when it lowers that error by
         `MIN_ALIGNMENT_GAIN` (without it, never).
 
+    Returns
+    -------
+    Alignment
+        The estimate (nan when fewer than `MIN_ALIGNMENT_BINS` bins are
+        coherent), the whole samples to take out, and why.
+
     Raises
     ------
     ValueError
         When the best skew lies at the search's edge: the records are
         misaligned by more than the pre-check resolves.
     """
+    x, y, fs, _ = prepare(x, y, fs, 1.0)
+    min_coherence = check.fraction("min_coherence", min_coherence)
+    if max_skew_samples is not None:
+        max_skew_samples = float(check.nonnegative("max_skew_samples", max_skew_samples))
     coarse = _coarse_skew(x, y, fs)
     x_c, y_c = shifted(x, y, coarse)
     est = transfer_function(x_c, y_c, fs)
