@@ -374,8 +374,10 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     -------
     Identification
         Intervals from the block sandwich covariance with Student's t on
-        ``n_blocks - 1`` degrees of freedom; the relative gain, the skew and
-        the cubic-stiffness diagnostic (`diagnostics.cubic_stiffness`).
+        ``n_blocks - 1`` degrees of freedom; the relative gain, the skew
+        (with the whole samples the misalignment pre-check took out,
+        `spectra.estimate_skew`) and the model checks
+        (`diagnostics.diagnose`).
 
     Raises
     ------

@@ -246,8 +246,8 @@ class Alignment:
         where = f"{1e3 * self.skew:.3g} ms ({self.skew * self.fs:.3g} samples)"
         if self.status == "aligned":
             return (f"the records were misaligned: the pack sensor samples {where} after the trunk's, by the phase "
-                    f"of their transfer function; {self.shift} whole samples of it were taken out before the fit, "
-                    f"which fitted the rest (the skew reported is the total)")
+                    f"of their transfer function; {self.shift} whole samples of it were taken out before the fit "
+                    f"(the skew reported includes them)")
         if self.status == "not confirmed":
             return (f"the misalignment pre-check's estimate, a skew of {where}, is not confirmed: aligned by it, the "
                     f"records are predicted with the relative error {self.prediction_error[1]:.3g} against "
