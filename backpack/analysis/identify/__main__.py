@@ -65,7 +65,8 @@ def checks(d) -> list:
     c, a, h = d.cubic, d.amplitude, d.distortion
     return [f"model checks ({d.n_blocks} blocks; a linear pack is flagged by one of them in at most "
             f"{100 * FAMILY_P:g} % of records, the Bonferroni bound):",
-            f"  cubic-spring check: k3 = {c.k3:.3g} N/m^3, p = {c.p_value:.2g} (threshold {NONLINEAR_P:g}): {verdict(c)}",
+            f"  cubic-spring check: k3 = {c.k3:.3g} N/m^3, p = {c.p_value:.2g} (threshold {NONLINEAR_P:g}): "
+            f"{verdict(c)}",
             f"  amplitude: low half (RMS stretch {1e3 * a.rms_low:.3g} mm) f_n = {a.f_n_low:.4g} Hz, "
             f"zeta = {a.zeta_low:.3g}; high half ({1e3 * a.rms_high:.3g} mm) f_n = {a.f_n_high:.4g} Hz, "
             f"zeta = {a.zeta_high:.3g}; p = {a.p_value:.2g} (threshold {AMPLITUDE_P:g}): {verdict(a)}",

@@ -376,7 +376,8 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
     if best in (0, grid.size - 1):
         raise ValueError(
             f"the records are misaligned by {(coarse + grid[best]) / fs:.3g} s or more, beyond what the misalignment "
-            f"pre-check resolves (+-{reach / fs:.3g} s around its coarse estimate {coarse / fs:.3g} s): align them first")
+            f"pre-check resolves (+-{reach / fs:.3g} s around its coarse estimate {coarse / fs:.3g} s): "
+            f"align them first")
     # refined on a grid of a fiftieth of the step around the best point, then by the parabola through the
     # finest minimum and its neighbours
     fine = grid[best] + np.linspace(-LAG_GRID_STEP, LAG_GRID_STEP, 101)
