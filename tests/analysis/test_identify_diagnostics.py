@@ -6,8 +6,9 @@ import pytest
 from scipy import signal, stats
 
 from backpack.analysis.identify import (AMPLITUDE_P, DISTORTION_P, FAMILY_P, MAX_SKEW_SAMPLES, NONLINEAR_P,
-                                        IdentificationWarning, estimate_skew, identify_time, truth)
-from backpack.analysis.identify.diagnostics import block_regression, ljung_box, local_rms, noise_bias
+                                        CubicStiffness, IdentificationWarning, estimate_skew, identify_time, truth)
+from backpack.analysis.identify.diagnostics import (MIN_CHECK_BLOCKS, block_regression, ljung_box, local_rms,
+                                                    noise_bias)
 from backpack.analysis.identify.output_error import OutputError
 from test_identify_experiment import C, FS, K, M, record, walking_trunk
 
@@ -97,6 +98,22 @@ def test_the_cubic_check_alone_sees_a_spring_the_amplitude_split_misses(trunk):
     r = fit(record(trunk, truth.pack_motion(trunk, FS, M, C, K, k3=1.5e6)))
     assert r.diagnostics.cubic.flagged and not r.diagnostics.amplitude.flagged
     assert r.nonlinearity is r.diagnostics.cubic
+
+
+def test_too_few_blocks_leave_the_checks_inconclusive():
+    # a lightly damped soft pack (zeta 0.05, decay time 2 m / c = 2.2 s) on 26 s of walking: fewer blocks of four
+    # decay times than a check needs; the result says so
+    trunk = walking_trunk(seconds=30.0, seed=1)
+    k, zeta = 300.0, 0.05
+    c = 2 * zeta * np.sqrt(k * M)
+    r = fit(record(trunk, truth.pack_motion(trunk, FS, M, c, k, k3=2e7)))
+    d = r.diagnostics
+    assert d.n_blocks < MIN_CHECK_BLOCKS and not d.conclusive and not d.flagged
+    assert any("not conclusive" in note for note in r.notes)
+    # the rule itself: the same p-value flags with enough blocks and not with too few
+    strong = dict(k3=1e7, t=10.0, p_value=1e-6, relative_change=0.05)
+    assert CubicStiffness(dof=MIN_CHECK_BLOCKS - 1, **strong).flagged
+    assert not CubicStiffness(dof=MIN_CHECK_BLOCKS - 2, **strong).flagged
 
 
 @pytest.mark.parametrize("terms, force", [

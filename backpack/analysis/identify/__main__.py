@@ -17,7 +17,7 @@ import numpy as np
 
 from . import CONFIDENCE, IdentificationWarning, identify_time
 from ...inputs.recordings import read_accelerometer_pair, read_pair_csv
-from .diagnostics import AMPLITUDE_P, DISTORTION_P, FAMILY_P, NONLINEAR_P
+from .diagnostics import AMPLITUDE_P, DISTORTION_P, FAMILY_P, MIN_CHECK_BLOCKS, NONLINEAR_P
 from .output_error import TRIM
 from .spectra import shifted
 
@@ -63,8 +63,9 @@ def checks(d) -> list:
         return "linear model rejected" if test.flagged else "no evidence against the linear model"
 
     c, a, h = d.cubic, d.amplitude, d.distortion
-    return [f"model checks ({d.n_blocks} blocks; a linear pack is flagged by one of them in at most "
-            f"{100 * FAMILY_P:g} % of records, the Bonferroni bound):",
+    judged = (f"a linear pack is flagged by one of them in at most {100 * FAMILY_P:g} % of records, the "
+              f"Bonferroni bound" if d.conclusive else f"not conclusive: fewer than {MIN_CHECK_BLOCKS} blocks")
+    return [f"model checks ({d.n_blocks} blocks; {judged}):",
             f"  cubic-spring check: k3 = {c.k3:.3g} N/m^3, p = {c.p_value:.2g} (threshold {NONLINEAR_P:g}): "
             f"{verdict(c)}",
             f"  amplitude: low half (RMS stretch {1e3 * a.rms_low:.3g} mm) f_n = {a.f_n_low:.4g} Hz, "

@@ -49,8 +49,10 @@ so that the result can show it (`Diagnostics.ljung_box_p`, reported and
 never flagged); the tests above use blocks that carry the colour instead.
 
 The family-wise false-alarm rate of the three flagged tests on a linear pack
-is at most the sum of their levels (Bonferroni), `FAMILY_P`; the benchmark
-measures it, and the power against a cubic spring.
+is at most the sum of their levels (Bonferroni), `FAMILY_P`, when the block
+t tests hold their levels; with fewer than `MIN_CHECK_BLOCKS` blocks they do
+not, and no check flags (`Diagnostics.conclusive`). The benchmark measures
+the rate, and the power against a cubic spring.
 
 References
 ----------
@@ -60,7 +62,10 @@ References
 .. [2] Worden, K. & Tomlinson, G. R. (2001). Nonlinearity in Structural
    Dynamics: Detection, Identification and Modelling. IOP Publishing.
    doi:10.1201/9780429138331
-.. [3] Ljung, G. M. & Box, G. E. P. (1978). On a measure of lack of fit in
+.. [3] Cameron, A. C. & Miller, D. L. (2015). A practitioner's guide to
+   cluster-robust inference. J. Human Resources 50(2), 317-372.
+   doi:10.3368/jhr.50.2.317
+.. [4] Ljung, G. M. & Box, G. E. P. (1978). On a measure of lack of fit in
    time series models. Biometrika 65(2), 297-303. doi:10.1093/biomet/65.2.297
 """
 from __future__ import annotations
@@ -78,6 +83,10 @@ AMPLITUDE_P = 0.01
 DISTORTION_P = 0.01
 #: bound on the family-wise false-alarm rate of the three tests on a linear pack (Bonferroni)
 FAMILY_P = NONLINEAR_P + AMPLITUDE_P + DISTORTION_P
+#: the fewest blocks with which a check may flag: Student's t on blocks - 1 degrees of freedom calibrates a
+#: block (cluster-robust) test only roughly when the blocks are few and unequal (Cameron & Miller 2015,
+#: Sec. VI), and a lightly damped pack on a short record fits only 3-5 blocks of its decay times
+MIN_CHECK_BLOCKS = 6
 #: the (Hann) window of the stretch's local RMS that splits a record into its low- and high-amplitude
 #: halves, s: several step periods, so that the split follows the gait's amplitude, not its cycle
 AMPLITUDE_WINDOW = 2.0
@@ -140,7 +149,7 @@ class CubicStiffness:
 
     @property
     def flagged(self) -> bool:
-        return bool(self.p_value < NONLINEAR_P)
+        return bool(self.p_value < NONLINEAR_P and self.dof + 1 >= MIN_CHECK_BLOCKS)
 
     def note(self) -> str:
         kind = "stiffens" if self.k3 > 0 else "softens"
@@ -170,7 +179,7 @@ class AmplitudeDependence:
 
     @property
     def flagged(self) -> bool:
-        return bool(self.p_value < AMPLITUDE_P)
+        return bool(self.p_value < AMPLITUDE_P and self.dof + 1 >= MIN_CHECK_BLOCKS)
 
     def note(self) -> str:
         return (f"the linear model does not fit: the record's high-amplitude half (RMS stretch "
@@ -190,7 +199,7 @@ class HarmonicDistortion:
 
     @property
     def flagged(self) -> bool:
-        return bool(self.p_value < DISTORTION_P)
+        return bool(self.p_value < DISTORTION_P and self.dof + 1 >= MIN_CHECK_BLOCKS)
 
     @property
     def strongest(self) -> str:
@@ -222,10 +231,19 @@ class Diagnostics:
         return (self.cubic, self.amplitude, self.distortion)
 
     @property
+    def conclusive(self) -> bool:
+        """Whether the record has the `MIN_CHECK_BLOCKS` blocks with which a check may flag."""
+        return self.n_blocks >= MIN_CHECK_BLOCKS
+
+    @property
     def flagged(self) -> bool:
         return any(test.flagged for test in self.tests)
 
     def notes(self) -> list:
+        if not self.conclusive:
+            return [f"the model checks are not conclusive on this record: it holds {self.n_blocks} blocks of the "
+                    f"pack's decay times, and a check flags with {MIN_CHECK_BLOCKS} or more (a longer record, or a "
+                    f"better damped pack); their p-values are shown, not judged"]
         return [test.note() for test in self.tests if test.flagged]
 
 
