@@ -79,7 +79,9 @@ reported) and the harmonic distortion of other restoring-force terms
 test takes off the trunk noise's expected share of its score (errors in
 variables, as the fit's bias compensation does). Any rejection is a warning;
 on a linear pack the three together flag at most `FAMILY_P` of records
-(Bonferroni), and the benchmark measures the rate. Whiteness is not tested:
+(Bonferroni), and the benchmark measures the rate. With fewer than
+`diagnostics.MIN_CHECK_BLOCKS` blocks their t tests do not hold their levels,
+and no check flags (a warning says so). Whiteness is not tested:
 the trunk noise filtered by a correct model colours its residual, so a plain
 whiteness test rejects correct models (`Diagnostics.ljung_box_p` shows it).
 
