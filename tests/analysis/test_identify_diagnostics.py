@@ -62,14 +62,14 @@ def restoring_motion(trunk, force, rate=truth.INTERNAL_RATE):
 
 # -- the model checks ----------------------------------------------------------------------
 
-def test_the_levels_are_stated_and_bound_the_family():
+def test_the_levels_split_the_family_rate():
     assert FAMILY_P == pytest.approx(NONLINEAR_P + AMPLITUDE_P + DISTORTION_P) and FAMILY_P <= 0.05
 
 
 def test_a_linear_pack_is_not_flagged(trunk, motion):
-    # 6 seeds at 20 and 10 dB with the sensor errors of an experiment: the family flags a linear pack in at most
-    # FAMILY_P = 3 % of records, so 12 clean records are expected (P(any flagged) <= 1 - 0.97^12 = 31 % at the
-    # bound; the benchmark measures about 2 %, 1 - 0.98^12 = 22 %: these seeds are clean)
+    # 6 seeds at 20 and 10 dB with the sensor errors of an experiment: the family flags a linear pack in about
+    # FAMILY_P of records (the benchmark measures 1-3 % a cell), so one of 12 records is flagged with a
+    # probability of 11-31 %: these seeds are clean, and a check that loses its level flags some of them
     for snr in (20.0, 10.0):
         for seed in range(6):
             r = fit(record(trunk, motion, seed=seed, snr=snr, gain=1.02, delay=0.004))

@@ -75,14 +75,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
+#: the family-wise false-alarm rate of the three tests on a linear pack, split evenly among them (Bonferroni)
+FAMILY_P = 0.01
 #: two-sided p-value of the cubic-spring test below which the linear model is flagged
-NONLINEAR_P = 0.01
+NONLINEAR_P = FAMILY_P / 3
 #: Bonferroni p-value of the amplitude-dependence test below which the linear model is flagged
-AMPLITUDE_P = 0.01
+AMPLITUDE_P = FAMILY_P / 3
 #: Bonferroni p-value of the harmonic-distortion test below which the linear model is flagged
-DISTORTION_P = 0.01
-#: bound on the family-wise false-alarm rate of the three tests on a linear pack (Bonferroni)
-FAMILY_P = NONLINEAR_P + AMPLITUDE_P + DISTORTION_P
+DISTORTION_P = FAMILY_P / 3
 #: the fewest blocks with which a check may flag: Student's t on blocks - 1 degrees of freedom calibrates a
 #: block (cluster-robust) test only roughly when the blocks are few and unequal (Cameron & Miller 2015,
 #: Sec. VI), and a lightly damped pack on a short record fits only 3-5 blocks of its decay times
