@@ -13,8 +13,9 @@ declared as such (``mass_sd``). `identify_time` runs with its defaults:
 gain and skew fitted, the trunk noise estimated from the record.
 
 Printed per design and SNR: median |dF|/F of f_n, zeta and k, the coverage of
-their 95 % intervals, failures and the share flagged as nonlinear; then a
-cubic spring's detection rate, and the time of one 60 s identification
+their 95 % intervals, failures and the share flagged as nonlinear by any of
+the model checks (`diagnostics`); then a cubic spring's detection rate, by
+any check and by each, and the time of one 60 s identification
 with the calling environment's BLAS threads and with one thread.
 Targets: at 20 dB median |df_n|/f_n <= 0.5 %, |dzeta|/zeta <= 5 %,
 |dk|/k <= 2.5 %; coverage of f_n, zeta and k in 90-98 % at 20 and 10 dB;
@@ -53,7 +54,8 @@ NONLINEAR_DESIGN = (3.5, 1000.0, 0.2)
 
 
 def run(trunk, fs, m, k, zeta, snr, seeds, k3=0.0):
-    """One row per seed: relative errors of f_n, zeta, k; coverage of each; flagged; (nan row: failed)."""
+    """One row per seed: relative errors of f_n, zeta, k; coverage of each; flagged by any model check, then by
+    the cubic, amplitude and distortion checks each (nan row: failed)."""
     c = 2 * zeta * np.sqrt(k * m)
     f_n = np.sqrt(k / m) / (2 * np.pi)
     motion = truth.pack_motion(trunk, fs, m, c, k, k3)
@@ -69,11 +71,12 @@ def run(trunk, fs, m, k, zeta, snr, seeds, k3=0.0):
         try:
             r = identify_time(exp.trunk, exp.pack, fs, m_declared, mass_sd=MASS_SD * m_declared)
         except ValueError:           # a fit that reports no determinable k, c: counted as a miss
-            rows.append([np.nan] * 3 + [0.0] * 3 + [np.nan])
+            rows.append([np.nan] * 3 + [0.0] * 3 + [np.nan] * 4)
             continue
         times.append(time.perf_counter() - start)
         rows.append([abs(r.f_n / f_n - 1), abs(r.zeta / zeta - 1), abs(r.k / k - 1), r.covers("f_n", f_n),
-                     r.covers("zeta", zeta), r.covers("k", k), r.nonlinearity.flagged])
+                     r.covers("zeta", zeta), r.covers("k", k), r.diagnostics.flagged]
+                    + [test.flagged for test in r.diagnostics.tests])
     return np.array(rows, float), float(np.median(times)) if times else np.nan
 
 
@@ -133,7 +136,7 @@ def main():
     band = 2 * np.sqrt(0.95 * 0.05 / seeds)
     if not args.skip_grid:
         header = ("| m (kg) | k (N/m) | zeta | f_n (Hz) | SNR (dB) | med df/f | med dz/z | med dk/k | cover f_n "
-                  "| cover zeta | cover k | failed | flagged nonlinear | time |")
+                  "| cover zeta | cover k | failed | flagged nonlinear (any check) | time |")
         print(header)
         print("|" + "|".join("-" * (len(col)) for col in header.split("|")[1:-1]) + "|")
         for m, k, zeta in designs:
@@ -171,7 +174,8 @@ def main():
         rows, _ = run(trunk, fs, m, k, zeta, 20.0, seeds, k3=k3)
         rate = float(np.nanmean(rows[:, 6]))
         print(f"cubic     k3 = {k3:.3g} N/m^3 on m {m:g}, k {k:g}, zeta {zeta:g} at 20 dB: flagged in "
-              f"{100 * rate:.0f} % of {seeds} runs; median |dk|/k {100 * np.nanmedian(rows[:, 2]):.2f} %, "
+              f"{100 * rate:.0f} % of {seeds} runs (cubic {100 * np.nanmean(rows[:, 7]):.0f} %, amplitude "
+              f"{100 * np.nanmean(rows[:, 8]):.0f} %, distortion {100 * np.nanmean(rows[:, 9]):.0f} %); median |dk|/k {100 * np.nanmedian(rows[:, 2]):.2f} %, "
               f"k covered in {100 * rows[:, 5].mean():.0f} %", flush=True)
         if k3 == max(CUBIC) and rate < 0.95:
             misses.append(f"cubic spring k3 = {k3:.3g} flagged in {100 * rate:.0f} % < 95 %")

@@ -22,8 +22,8 @@ from ...core.solvers.recursion import Filter
 from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
 from .result import LOG_GRADIENTS, PARAMETERS, Identification, check_band, finish
-from .diagnostics import cubic_stiffness
-from .spectra import coherent_band, noise_level, prepare, transfer_function
+from .diagnostics import diagnose
+from .spectra import coherent_band, estimate_skew, noise_level, prepare, shifted, transfer_function
 
 #: the most contiguous blocks of the block sandwich covariance of `identify_time`
 N_BLOCKS = 12
@@ -191,6 +191,36 @@ class OutputError:
                     best = (cost, (k, c))
         return best[1]
 
+    def force_response(self, theta, force):
+        """The fitted output's change, at the kept samples, per unit of an extra spring force / m (samples, full grid).
+
+        A restoring force m f(t) added to k z + c z' changes the pack's
+        acceleration by the linear model's response to the input f minus f
+        itself (x'' = -(k z + c z' + m f) / m), times the sensor's gain.
+        """
+        k, c = np.exp(theta[:2])
+        s = self.output(self.pieces_of(force), k, c) - force
+        return self.linear_fit(theta)[1] * s[self.keep]
+
+    def nuisance_and_jacobian(self, theta, jac):
+        """The columns a model check must be orthogonal to: the Jacobian, the nuisance basis and the forced output."""
+        forced, basis = self.simulate(theta)
+        return np.column_stack([jac, basis] + ([forced] if self.gain else []))
+
+    def impulse_responses(self, theta):
+        """The pack's acceleration, the stretch and its rate after a unit trunk sample at lag 0: (lags, g, z, zdot)."""
+        k, c = np.exp(theta[:2])
+        decay_rate = float(Suspension(self.m, c, k).sigma)
+        # as in noise_gain: long enough for the response to decay below 1e-8 of its peak, both sides of the sample
+        half = int(min(max(64, math.ceil(20.0 / (decay_rate * self.h))), 20000))
+        if half not in self._impulses:
+            impulse = np.zeros(2 * half + 1)
+            impulse[half] = 1.0
+            self._impulses[half] = spline_pieces(impulse, 1.0 / self.h)
+        z, zdot = self.states(self._impulses[half], k, c)
+        row = self.maps(k, c)[2]
+        return np.arange(-half, half + 1), row[0] * z + row[1] * zdot, z, zdot
+
     def noise_gain(self, theta):
         """Sum of squares of the model's response to a unit sample of trunk acceleration, (1/1)."""
         g = self.noise_response(theta)
@@ -212,6 +242,19 @@ class OutputError:
         """The trunk noise's expected share of the cost per unit noise variance: n g^2 |impulse response|^2."""
         gain = self.linear_fit(theta)[1]
         return self.keep.size * gain**2 * self.noise_gain(theta)
+
+
+def prediction_error(fs, m, gain):
+    """The misalignment pre-check's judge: ``error(x, y)``, the relative RMS residual of the plain output-error
+    fit (its skew within `MAX_SKEW_SAMPLES`) of the pack record y on the trunk record x; inf if it fails."""
+    def error(x, y):
+        problem = OutputError(x, y, fs, m, gain=gain, skew=True)
+        try:
+            r = _plain_fit(problem, *problem.grid_start())[2]
+        except ValueError:
+            return np.inf
+        return float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2)))
+    return error
 
 
 def _start(problem, start):
@@ -428,8 +471,9 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
         Intervals from the block sandwich covariance, corrected under the
         sensors' white-noise model, with Student's t on Satterthwaite's
         degrees of freedom per parameter (`_block_sandwich`); the relative
-        gain, the skew and the cubic-stiffness diagnostic
-        (`diagnostics.cubic_stiffness`).
+        gain, the skew (with the whole samples the misalignment pre-check
+        took out, `spectra.estimate_skew`) and the model checks
+        (`diagnostics.diagnose`).
 
     Raises
     ------
@@ -442,6 +486,11 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     mass_sd = float(check.nonnegative("mass_sd", mass_sd))
     if mass_sd >= m:
         raise ValueError(f"`mass_sd` = {mass_sd!r} kg is not smaller than the mass {m!r} kg")
+    # the misalignment pre-check: a skew the fit cannot reach with a margin for the pre-check's error (any
+    # whole sample when the skew is not fitted) is taken out by whole samples first
+    alignment = estimate_skew(x, y, fs, max_skew_samples=MAX_SKEW_SAMPLES - 0.5 if skew else 0.5,
+                              prediction_error=prediction_error(fs, m, bool(gain)))
+    x, y = shifted(x, y, alignment.shift)
     noise_sd, noise_source = noise_level(trunk_noise, x, fs)
     if n_blocks is not None:
         n_blocks = check.positive_int("n_blocks", n_blocks)
@@ -471,15 +520,16 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
     skew_sd = float(np.sqrt(max(cov[2, 2], 0.0))) / fs if skew else 0.0
     if skew and abs(theta[2]) >= MAX_SKEW_SAMPLES - 1e-6:
         notes.append(f"the skew between the sensors reached the fit's limit, {MAX_SKEW_SAMPLES:g} samples "
-                     f"({1e3 * MAX_SKEW_SAMPLES / fs:.3g} ms): the records are misaligned by more; align them "
-                     f"(for example by the peak of their cross-correlation) and fit again")
+                     f"({1e3 * MAX_SKEW_SAMPLES / fs:.3g} ms): the records are misaligned by more than the "
+                     "pre-check resolved; check the two clocks and fit again")
     if relative_gain <= 0:
         raise ValueError(f"the pack signal fits the model only with a negative gain ({relative_gain:.3g}): "
                          f"one sensor is mounted upside down, the signals are not trunk and pack, or the records "
                          f"are misaligned by more than {MAX_SKEW_SAMPLES:g} samples (align them first)")
-    cubic = cubic_stiffness(problem, theta, jac, r, n_blocks)
-    if cubic.flagged:
-        notes.append(cubic.note())
+    diagnostics = diagnose(problem, theta, jac, r, n_blocks, noise_used, grad_c)
+    notes.extend(diagnostics.notes())
+    if alignment.note() is not None:
+        notes.append(alignment.note())
     f = np.fft.rfftfreq(x.size, 1.0 / fs)
     check_band(k, m, f, np.abs(np.fft.rfft(x)) ** 2, notes)
     band, coherence = coherent_band(transfer_function(x, y, fs, trunk_noise=noise_used), min_coherence, fs)
@@ -491,7 +541,9 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
                                    + (", fitted with " + " and ".join(extras) if extras else "")),
                   band=band, coherence=coherence, residual=float(np.sqrt(np.mean(r**2) / np.mean(problem.y**2))),
                   condition=float(np.linalg.cond(jac)), n_samples=x.size, fs=fs, trunk_noise=noise_used,
-                  notes=notes, fitted=problem.y - r, mass_sd=mass_sd, gain=relative_gain, skew=skew_s,
-                  skew_sd=skew_sd, nonlinearity=cubic, calibrated=True,
+                  notes=notes, fitted=problem.y - r, mass_sd=mass_sd, gain=relative_gain,
+                  skew=skew_s + alignment.shift / fs, alignment=alignment,
+                  skew_sd=skew_sd, nonlinearity=diagnostics.cubic, diagnostics=diagnostics,
+                  calibrated=True,
                   jacobian_covariance=(float(r @ r) / (r.size - 5 - problem.n_params)
                                        * np.linalg.inv(jac.T @ jac))[:2, :2])

@@ -84,12 +84,20 @@ class Identification:
         How much later than the trunk's the pack sensor takes its samples,
         and its standard error, s (0 when not fitted).
     nonlinearity : CubicStiffness or None
-        ``"time"``: the test of the residual for a cubic spring
-        (`backpack.identify.diagnostics`).
+        ``"time"``: the test of the residual for a cubic spring, the first of
+        `diagnostics` (`backpack.analysis.identify.diagnostics`).
     calibrated : bool
         Whether the intervals are calibrated (their coverage measured against
         an independent simulator, `tests/benchmark_identify.py`). The
         frequency method's are indicative only: `covers` refuses them.
+    diagnostics : Diagnostics or None
+        ``"time"``: the model checks (cubic spring, amplitude dependence with
+        the two halves' f_n and zeta, harmonic distortion; ``flagged`` if any
+        rejects the linear model) and the plain whiteness test, shown only.
+    alignment : Alignment or None
+        ``"time"``: the misalignment pre-check (`spectra.estimate_skew`): its
+        estimate of the skew and the whole samples taken out before the fit
+        (included in `skew`).
 
     Examples
     --------
@@ -127,6 +135,8 @@ class Identification:
     skew_sd: float = 0.0
     nonlinearity: object = field(default=None, repr=False)
     calibrated: bool = False
+    diagnostics: object = field(default=None, repr=False)
+    alignment: object = field(default=None, repr=False)
 
     @property
     def suspension(self) -> Suspension:
@@ -218,7 +228,7 @@ def check_band(result_k, m, f, psd, notes):
 
 def finish(*, method, m, k, c, covariance, dof, interval_method, band, coherence, residual, condition,
            n_samples, fs, trunk_noise, notes, fitted=None, jacobian_covariance=None, mass_sd=0.0, gain=1.0,
-           skew=0.0, skew_sd=0.0, nonlinearity=None, calibrated=False):
+           skew=0.0, skew_sd=0.0, nonlinearity=None, calibrated=False, diagnostics=None, alignment=None):
     """The `Identification`, after the notes on its intervals; every note is issued as a warning."""
     covariance = np.asarray(covariance, float)
     if not np.all(np.isfinite(covariance)):
@@ -227,7 +237,7 @@ def finish(*, method, m, k, c, covariance, dof, interval_method, band, coherence
     fields = dict(method=method, m=m, k=k, c=c, dof=dof, interval_method=interval_method, band=band,
                   coherence=coherence, residual=residual, condition=condition, n_samples=n_samples, fs=fs,
                   trunk_noise=trunk_noise, mass_sd=mass_sd, gain=gain, skew=skew, skew_sd=skew_sd,
-                  nonlinearity=nonlinearity, calibrated=calibrated)
+                  nonlinearity=nonlinearity, calibrated=calibrated, diagnostics=diagnostics, alignment=alignment)
     r = Identification(covariance=covariance, notes=tuple(notes), **fields)
     for name in ("k", "c"):
         lo, hi = r.interval(name)
