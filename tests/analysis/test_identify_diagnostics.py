@@ -10,6 +10,7 @@ from backpack.analysis.identify import (AMPLITUDE_P, DISTORTION_P, FAMILY_P, MAX
 from backpack.analysis.identify.diagnostics import (MIN_CHECK_BLOCKS, block_regression, ljung_box, local_rms,
                                                     noise_bias)
 from backpack.analysis.identify.output_error import OutputError
+from backpack.analysis.identify.spectra import prepare
 from test_identify_experiment import C, FS, K, M, record, walking_trunk
 
 
@@ -296,3 +297,23 @@ def test_the_command_prints_the_checks_and_the_alignment(tmp_path, trunk, motion
                   "whiteness (plain Ljung-Box, not a check", "warning: the records were misaligned"):
         assert words in out
     assert (tmp_path / "fit.png").stat().st_size > 1000
+
+
+def test_an_aligned_record_of_the_shortest_accepted_length_is_identified(trunk, motion):
+    # the alignment takes samples off the record's ends; the record-length check is made once, on the record as
+    # recorded, so a record just long enough stays accepted after its alignment
+    exp = record(trunk, motion, delay=5 / FS)
+    x, y = exp.trunk - exp.trunk.mean(), exp.pack - exp.pack.mean()
+    n = next(n for n in range(int(8 * FS), x.size) if _accepted(x[:n], y[:n]))
+    with pytest.raises(ValueError, match="periods are needed"):
+        prepare(x[:n - 1], y[:n - 1], FS, M)
+    r = fit(truth.Experiment(x[:n], y[:n], FS, exp.trunk_noise, exp.pack_noise))
+    assert r.alignment.shift == 5 and r.n_samples < n
+
+
+def _accepted(x, y):
+    try:
+        prepare(x, y, FS, M)
+    except ValueError:
+        return False
+    return True

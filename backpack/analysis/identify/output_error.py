@@ -23,7 +23,7 @@ from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
 from .result import LOG_GRADIENTS, PARAMETERS, Identification, check_band, finish
 from .diagnostics import diagnose
-from .spectra import coherent_band, estimate_skew, noise_level, prepare, shifted, transfer_function
+from .spectra import coherent_band, estimate_skew, noise_level, prepare, shifted, welch_transfer
 
 #: the most contiguous blocks of the block sandwich covariance of `identify_time`
 N_BLOCKS = 12
@@ -532,7 +532,7 @@ def identify_time(trunk, pack, fs=None, m=None, *, mass_sd=0.0, start=None, trun
         notes.append(alignment.note())
     f = np.fft.rfftfreq(x.size, 1.0 / fs)
     check_band(k, m, f, np.abs(np.fft.rfft(x)) ** 2, notes)
-    band, coherence = coherent_band(transfer_function(x, y, fs, trunk_noise=noise_used), min_coherence, fs)
+    band, coherence = coherent_band(welch_transfer(x, y, fs, noise_sd=noise_used), min_coherence, fs)
     extras = [name for name, on in (("the pack sensor's relative gain", gain), ("the skew", skew)) if on]
     return finish(method="time", m=m, k=k, c=c, covariance=cov[:2, :2], dof=sandwich.dof,
                   interval_method=(intervals

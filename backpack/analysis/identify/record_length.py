@@ -347,7 +347,7 @@ def fit_runs(design, windows, fs, snr_levels, seeds, errors: ExperimentErrors, *
     if any(w.size != n_window for w in windows):
         raise ValueError(f"every window must hold {n_window} samples (a record of {duration!r} s and two margins of "
                          f"{margin!r} s at {fs:g} Hz), got {sorted({w.size for w in windows})}")
-    m, c, k = (float(v) for v in design.coefficients())
+    m, c, k = (float(v) for v in design.parameters())
     f_n, zeta = float(design.natural_frequency), float(design.zeta)
     rows = {snr: [] for snr in snr_levels}
     for j, samples in enumerate(windows):

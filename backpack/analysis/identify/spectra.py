@@ -28,7 +28,7 @@ def prepare(trunk, pack, fs, m):
     if m is None:
         raise ValueError("`m` must be one number, the pack's mass in kg")
     if isinstance(trunk, SampledTrunk):
-        times = check.time_grid(trunk.t, evenly_spaced=True, name="trunk.t")
+        times = check.times(trunk.t, evenly_spaced=True, name="trunk.t")
         fs_trunk = trunk.sample_rate
         if fs is None:
             fs = fs_trunk
@@ -163,10 +163,19 @@ def transfer_function(trunk, pack, fs=None, *, nperseg=None, window="hann", trun
     TransferEstimate
     """
     x, y, fs, _ = prepare(trunk, pack, fs, 1.0)
-    noise_sd = noise_level(trunk_noise)[0]
     nperseg = default_nperseg(x.size) if nperseg is None else check.positive_int("nperseg", nperseg)
     if nperseg > x.size:
         raise ValueError(f"`nperseg` = {nperseg} is longer than the record, {x.size} samples")
+    return welch_transfer(x, y, fs, nperseg=nperseg, window=window, noise_sd=noise_level(trunk_noise)[0])
+
+
+def welch_transfer(x, y, fs, *, nperseg=None, window="hann", noise_sd=0.0) -> TransferEstimate:
+    """`transfer_function` of records already checked by `prepare` (a part of one, such as the aligned records).
+
+    The record-length check is not made again: a record that passed it and
+    lost a few samples at its ends to an alignment is still the same walk.
+    """
+    nperseg = default_nperseg(x.size) if nperseg is None else nperseg
     kw = dict(fs=fs, window=window, nperseg=nperseg, detrend="constant")
     f, ptt = signal.welch(x, **kw)
     _, pyy = signal.welch(y, **kw)
@@ -293,7 +302,7 @@ def _coarse_skew(x, y, fs):
     phase fit that follows finds the rest.
     """
     nperseg = min(4 * default_nperseg(x.size), x.size // 2)
-    est = transfer_function(x, y, fs, nperseg=nperseg)
+    est = welch_transfer(x, y, fs, nperseg=nperseg)
     h1 = np.where(np.isfinite(est.h1) & (est.frequency <= NYQUIST_FRACTION * fs / 2), est.h1, 0.0)
     response = np.fft.irfft(h1 * np.cos(0.5 * np.pi * est.frequency / (fs / 2)) ** 2, nperseg)
     # the first lag that reaches half the peak: a lightly damped pack's later lobes can be the highest
@@ -359,7 +368,7 @@ def estimate_skew(x, y, fs, *, min_coherence=0.5, max_skew_samples=None, predict
         max_skew_samples = float(check.nonnegative("max_skew_samples", max_skew_samples))
     coarse = _coarse_skew(x, y, fs)
     x_c, y_c = shifted(x, y, coarse)
-    est = transfer_function(x_c, y_c, fs)
+    est = welch_transfer(x_c, y_c, fs)
     f = est.frequency
     sel = (f > 0) & (f <= NYQUIST_FRACTION * fs / 2) & (est.coherence >= min_coherence) & np.isfinite(est.h1)
     if sel.sum() < MIN_ALIGNMENT_BINS:
