@@ -211,7 +211,7 @@ class OutputError:
         """The pack's acceleration, the stretch and its rate after a unit trunk sample at lag 0: (lags, g, z, zdot)."""
         k, c = np.exp(theta[:2])
         decay_rate = float(Suspension(self.m, c, k).sigma)
-        # as in noise_gain: long enough for the response to decay below 1e-8 of its peak, both sides of the sample
+        # long enough for the response to decay below 1e-8 of its peak, both sides of the sample
         half = int(min(max(64, math.ceil(20.0 / (decay_rate * self.h))), 20000))
         if half not in self._impulses:
             impulse = np.zeros(2 * half + 1)
@@ -228,15 +228,7 @@ class OutputError:
 
     def noise_response(self, theta):
         """The model's response to a unit sample of trunk acceleration, centred on it (the spline is two-sided)."""
-        k, c = np.exp(theta[:2])
-        decay_rate = float(Suspension(self.m, c, k).sigma)
-        # long enough for the impulse response to decay below 1e-8 of its peak, both sides of it
-        half = int(min(max(64, math.ceil(20.0 / (decay_rate * self.h))), 20000))
-        if half not in self._impulses:
-            impulse = np.zeros(2 * half + 1)
-            impulse[half] = 1.0
-            self._impulses[half] = spline_pieces(impulse, 1.0 / self.h)
-        return self.output(self._impulses[half], k, c)
+        return self.impulse_responses(theta)[1]
 
     def noise_term(self, theta):
         """The trunk noise's expected share of the cost per unit noise variance: n g^2 |impulse response|^2."""
