@@ -161,7 +161,7 @@ class Runs:
     covers_f_n, covers_zeta, covers_k : ndarray of bool, shape (n_runs,)
         Whether each run's 95 % interval covers the truth.
     flagged : ndarray of bool, shape (n_runs,)
-        Whether the cubic-spring check flagged the (linear) pack.
+        Whether any of the model checks (`diagnostics`) flagged the (linear) pack.
     """
 
     duration: float
@@ -358,7 +358,7 @@ def fit_runs(design, windows, fs, snr_levels, seeds, errors: ExperimentErrors, *
                 r = errors.record(motion, fs, samples.size, m, snr, rng, margin=margin).fit()
                 rows[snr].append((abs(r.f_n / f_n - 1), abs(r.zeta / zeta - 1), abs(r.k / k - 1),
                                   r.interval("k")[1] / r.k - 1, r.covers("f_n", f_n), r.covers("zeta", zeta),
-                                  r.covers("k", k), r.nonlinearity.flagged))
+                                  r.covers("k", k), r.diagnostics.flagged))
     out = {}
     for snr, values in rows.items():
         cols = np.array(values, float).T
