@@ -239,3 +239,27 @@ def test_step_maps_exponential_matches_scipy():
     X = 3.0 * rng.standard_normal((5, 6, 6))
     ref = linalg.expm(X)
     assert np.abs(expm(X) - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("gain", [True, False])
+def test_the_batched_grid_start_is_the_best_design_of_the_grid(recording, gain):
+    from backpack.analysis.identify.output_error import OutputError
+    from backpack.core.closed_form import critical_damping
+
+    _, trunk, pack = recording
+    problem = OutputError(trunk - trunk.mean(), pack - pack.mean(), FS, M, gain=gain, skew=False)
+    y = problem.y
+
+    def cost(k, c):
+        # one design at a time, through the fit's own simulation of that design
+        g = problem.output(problem.pieces, k, c)[problem.keep]
+        g = g - g.mean()
+        r = y - (float(g @ y) / float(g @ g) if gain else 1.0) * g
+        return float(r @ r) - r.sum() ** 2 / y.size
+
+    grid = [(M * (2 * np.pi * f) ** 2, z) for f in np.geomspace(0.3, 0.4 * FS, 32) for z in (0.03, 0.1, 0.3, 1.0)]
+    designs = [(k, z * float(critical_damping(M, k))) for k, z in grid]
+    costs = [cost(k, c) for k, c in designs]
+    k, c = problem.grid_start()
+    best = designs[int(np.argmin(costs))]
+    assert (k, c) == pytest.approx(best, rel=1e-12)

@@ -18,7 +18,7 @@ from ... import _validation as check
 from ...core import closed_form
 from ...core.model import Suspension
 from ...core.solvers.exact import step_maps
-from ...core.solvers.recursion import Filter
+from ...core.solvers.recursion import Filter, propagate
 from ...core.trunk import SampledTrunk
 from .numdiff import hessian, jacobian
 from .result import LOG_GRADIENTS, PARAMETERS, Identification, check_band, finish
@@ -71,6 +71,7 @@ class OutputError:
         self.y = y[self.keep]
         self._rest = np.zeros_like(self.pieces)
         self._maps = {}
+        self._systems = {}
         self._fraction_maps = {}
         self._impulses = {}
         self._results = {}
@@ -84,7 +85,12 @@ class OutputError:
         return 3 if self.skew else 2
 
     def system(self, k, c):
-        return self._remembered(("system", k, c), lambda: Suspension(self.m, c, k).system("trunk"))
+        # kept apart from the other results, which a fit's many trial points would push out
+        if (k, c) not in self._systems:
+            if len(self._systems) >= CACHED_DESIGNS:
+                self._systems.pop(next(iter(self._systems)))
+            self._systems[(k, c)] = Suspension(self.m, c, k).system("trunk")
+        return self._systems[(k, c)]
 
     def maps(self, k, c):
         """(recursion, Gamma, output row) of the design over one sample interval, computed once per design."""
@@ -174,22 +180,28 @@ class OutputError:
         return self.y - self.fitted(theta)
 
     def grid_start(self):
-        """The best (k, c) of a coarse grid of f_n (0.3 Hz to 0.4 fs) and zeta, by the forced output alone."""
-        best = (np.inf, None)
+        """The best (k, c) of a coarse grid of f_n (0.3 Hz to 0.4 fs) and zeta, by the forced output alone.
+
+        The grid's designs are simulated together, as one batched system (`recursion.propagate`).
+        """
         y = self.y
-        for f_n in np.geomspace(0.3, 0.4 / self.h, 32):
-            k = self.m * (2.0 * np.pi * f_n) ** 2
-            for zeta in (0.03, 0.1, 0.3, 1.0):
-                c = zeta * float(closed_form.critical_damping(self.m, k))
-                g = self.output(self.pieces, k, c)[self.keep]
-                g = g - g.mean()
-                # with a free gain, the best multiple of the forced output
-                scale = float(g @ y) / float(g @ g) if self.gain and g @ g > 0 else 1.0
-                r = y - scale * g
-                cost = float(r @ r) - r.sum() ** 2 / y.size
-                if cost < best[0]:
-                    best = (cost, (k, c))
-        return best[1]
+        f_n = np.geomspace(0.3, 0.4 / self.h, 32)[:, None]
+        k = self.m * (2.0 * np.pi * f_n) ** 2 * np.ones((1, 4))
+        c = np.array([0.03, 0.1, 0.3, 1.0]) * closed_form.critical_damping(self.m, k)
+        system = Suspension(self.m, c, k).system("trunk")
+        phi, gamma = step_maps(system.A, system.B, self.h, 3)
+        x0 = np.zeros((2,) + k.shape)
+        z, zdot = propagate(phi, gamma, self.pieces, x0)
+        row = system.C[..., system.output_index("absolute_acceleration"), :]
+        g = (row[..., 0, None] * z + row[..., 1, None] * zdot)[..., self.keep]
+        g = g - g.mean(axis=-1, keepdims=True)
+        gg = np.einsum("...i,...i", g, g)
+        # with a free gain, the best multiple of the forced output
+        scale = np.where(gg > 0, (g @ y) / np.where(gg > 0, gg, 1.0), 1.0) if self.gain else np.ones(k.shape)
+        r = y - scale[..., None] * g
+        cost = np.einsum("...i,...i", r, r) - r.sum(axis=-1) ** 2 / y.size
+        best = np.unravel_index(np.argmin(cost), cost.shape)
+        return float(k[best]), float(c[best])
 
     def force_response(self, theta, force):
         """The fitted output's change, at the kept samples, per unit of an extra spring force / m (samples, full grid).
