@@ -23,7 +23,7 @@ PACKAGE   := $(wildcard backpack/*.py backpack/*/*.py backpack/*/*/*.py)
 .PHONY: help env data figures notebooks test unit nbval lab bench clean freeze browser-test binder-test html site-test
 
 help:
-	@echo "Quick start: make figures (about 2.5 min from nothing), make test (about 16 min), make html"
+	@echo "Quick start: make figures (about 2.5 min from nothing), make test (about 25 min), make html"
 	@echo ""
 	@echo "make env        build .venv/ from the exact pins of environment.txt (done by every target)"
 	@echo "make data       download and verify the measured trunk recording (once; then offline)"
