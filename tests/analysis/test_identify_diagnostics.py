@@ -12,16 +12,7 @@ from backpack.analysis.identify.diagnostics import (MIN_CHECK_BLOCKS, block_regr
 from backpack.analysis.identify.output_error import OutputError
 from backpack.analysis.identify.spectra import prepare
 from test_identify_experiment import C, FS, K, M, record, walking_trunk
-
-
-@pytest.fixture(scope="module")
-def trunk():
-    return walking_trunk()
-
-
-@pytest.fixture(scope="module")
-def motion(trunk):
-    return truth.pack_motion(trunk, FS, M, C, K)
+from test_identify_experiment import motion, trunk  # noqa: F401  (the shared fixtures)
 
 
 def fit(exp, **kwargs):
