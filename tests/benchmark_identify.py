@@ -120,6 +120,33 @@ def run(trunk, fs, m, k, zeta, snr, seeds, errors=ERRORS, k3=0.0):
     return np.array(rows, float), float(np.median(times)) if times else np.nan
 
 
+#: the worker processes `run_many` hands the runs to (None: this process); `checks` and `main` open them
+POOL = None
+
+
+def _run(call):
+    args, kwargs = call
+    return run(*args, **kwargs)
+
+
+def run_many(calls):
+    """`run(*args, **kwargs)` for each ``(args, kwargs)`` of `calls`, on every core; the results in their order.
+
+    Each run seeds its own generators from its arguments, so the rows do not depend on
+    which process runs them or in what order.
+    """
+    calls = list(calls)
+    if POOL is None:
+        return [_run(call) for call in calls]
+    return list(POOL.map(_run, calls))
+
+
+def _pool():
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=len(os.sched_getaffinity(0)))
+
+
 def summary(rows):
     """(median errors (3,), coverage (3,), coverage without a warning (3,) and its runs, warned, flagged, failed)."""
     err = np.nan_to_num(rows[:, :3], nan=np.inf)
@@ -235,8 +262,13 @@ def check_case_coverage(trunk, fs):
         Per case: the coverage of f_n, zeta, k without a warning, those runs, the share warned.
     """
     out, failed = {}, []
+    calls = [(name, ((trunk, fs, *design, 20.0, CASE_SEEDS, errors), {})) for name, errors in CASES.items()
+             for design in CASE_DESIGNS]
+    results = {name: [] for name in CASES}
+    for (name, _), result in zip(calls, run_many(call for _, call in calls)):
+        results[name].append(result)
     for name, errors in CASES.items():
-        rows = np.vstack([run(trunk, fs, *design, 20.0, CASE_SEEDS, errors)[0] for design in CASE_DESIGNS])
+        rows = np.vstack([r[0] for r in results[name]])
         quiet = rows[:, 6] == 0
         rate = rows[quiet, 3:6].mean(axis=0)
         out[name] = (rate, int(quiet.sum()), float(np.nanmean(rows[:, 6])))
@@ -266,8 +298,10 @@ def check_false_alarms(trunk, fs):
     cells = [(m, k, z, snr) for m in M_VALUES for k in K_VALUES for z in ZETA_VALUES for snr in SNRS]
     seeds = -(-FALSE_ALARM_RUNS // len(cells))
     out, failed = {}, []
-    for name in ("white", "coloured"):
-        rows = np.vstack([run(trunk, fs, *cell, seeds, CASES[name])[0] for cell in cells])[:FALSE_ALARM_RUNS]
+    noises = ("white", "coloured")
+    results = iter(run_many(((trunk, fs, *cell, seeds, CASES[name]), {}) for name in noises for cell in cells))
+    for name in noises:
+        rows = np.vstack([next(results)[0] for _ in cells])[:FALSE_ALARM_RUNS]
         flagged, n = int(np.nansum(rows[:, 7])), int(np.isfinite(rows[:, 7]).sum())
         out[name] = (flagged, n)
         if flagged > FALSE_ALARM_CEILING:
@@ -327,18 +361,21 @@ def print_speed():
 
 def checks(trunk, fs) -> int:
     """The coverage and false-alarm checks and the speed (``--checks``); 1 if a check failed, else 0."""
+    global POOL
     m, k, zeta = SYNTHETIC_DESIGN
     failed = []
+    workers = len(os.sched_getaffinity(0))
+    POOL = _pool()
 
     def attempt(what, check, report):
-        start = time.process_time()
+        start = time.perf_counter()
         try:
             result = check()
         except CoverageFailure as exc:
             failed.append(str(exc))
             print(f"check     FAILED: {exc}", flush=True)
             return
-        print(f"check     {what}: {report(result)} ({time.process_time() - start:.0f} s CPU)", flush=True)
+        print(f"check     {what}: {report(result)} ({time.perf_counter() - start:.0f} s on {workers} cores)", flush=True)
 
     rates = lambda rate: f"f_n {100 * rate[0]:.0f} %, zeta {100 * rate[1]:.0f} %, k {100 * rate[2]:.0f} % covered"  # noqa: E731
     attempt(f"synthetic trunk, m {m:g}, k {k:g}, zeta {zeta:g} at 20 dB, {SYNTHETIC_RUNS} runs",
@@ -363,6 +400,9 @@ def checks(trunk, fs) -> int:
                 + f"; documented family-wise level {100 * FAMILY_P:g} %, limit {FALSE_ALARM_LIMIT} of {FALSE_ALARM_RUNS}")
 
     attempt(f"model checks' false alarms, {FALSE_ALARM_RUNS} runs each", lambda: check_false_alarms(trunk, fs), alarms)
+    # the speed is timed with the workers gone, in this process alone
+    POOL.shutdown()
+    POOL = None
     print_speed()
     if failed:
         print("CHECKS FAILED:\n  " + "\n  ".join(failed), file=sys.stderr)
@@ -396,6 +436,8 @@ def main():
         print("backpack identification checks (tests/benchmark_identify.py --checks), independent experiment")
         print(f"date      {time.strftime('%Y-%m-%d %H:%M')}; Python {platform.python_version()}")
         sys.exit(checks(trunk, fs))
+    global POOL
+    POOL = _pool()
     seeds = args.seeds
     designs = [(m, k, z) for m in M_VALUES for k in K_VALUES for z in ZETA_VALUES]
     if args.design:
@@ -426,10 +468,12 @@ def main():
                       "| cover zeta | cover k | without warning: f_n, zeta, k (runs) | warned | flagged | failed | time |")
             print(header)
             print("|" + "|".join("-" * len(col) for col in header.split("|")[1:-1]) + "|")
+            cells = [(m, k, zeta, snr) for m, k, zeta in designs for snr in snrs]
+            results = dict(zip(cells, run_many(((trunk, fs, *cell, seeds, errors), {}) for cell in cells)))
             for m, k, zeta in designs:
                 f_n = np.sqrt(k / m) / (2 * np.pi)
                 for snr in snrs:
-                    rows, t_med = run(trunk, fs, m, k, zeta, snr, seeds, errors)
+                    rows, t_med = results[(m, k, zeta, snr)]
                     med, cover, quiet, n_quiet, warned, flagged, failed = summary(rows)
                     print(f"| {m:g} | {k:g} | {zeta:g} | {f_n:.2f} | {snr:g} | {100 * med[0]:.2f} % | "
                           f"{100 * med[1]:.2f} % | {100 * med[2]:.2f} % | {100 * cover[0]:.0f} % | {100 * cover[1]:.0f} % "
@@ -450,11 +494,12 @@ def main():
                         misses.append(f"{label}: {failed} fits failed")
             print()
     if args.grid_only:
+        POOL.shutdown()
         _report(misses)
         return
     m, k, zeta = NONLINEAR_DESIGN
-    for k3 in CUBIC:
-        rows, _ = run(trunk, fs, m, k, zeta, 20.0, seeds, ERRORS, k3=k3)
+    cubic = run_many(((trunk, fs, m, k, zeta, 20.0, seeds, ERRORS), {"k3": k3}) for k3 in CUBIC)
+    for k3, (rows, _) in zip(CUBIC, cubic):
         rate = float(np.nanmean(rows[:, 7]))
         print(f"cubic     k3 = {k3:.3g} N/m^3 on m {m:g}, k {k:g}, zeta {zeta:g} at 20 dB: flagged in "
               f"{100 * rate:.0f} % of {seeds} runs (cubic {100 * np.nanmean(rows[:, 8]):.0f} %, amplitude "
@@ -464,6 +509,8 @@ def main():
         if k3 == max(CUBIC) and rate < 0.95:
             misses.append(f"cubic spring k3 = {k3:.3g} flagged in {100 * rate:.0f} % < 95 %")
     print()
+    POOL.shutdown()
+    POOL = None
     print_speed()
     print(f"coverage  binomial standard error of a 95 % rate over {seeds} runs: {100 * np.sqrt(0.95 * 0.05 / seeds):.1f} %")
     _report(misses)

@@ -135,6 +135,11 @@ CASES["09_walker_and_pack"] = {
     "travel": (0.06, [r"{v}\s*m\b"]),
     "settle": (4.0, SECONDS),
     "map_speed": (5.0, [r"at {v}\s*km/h"]),
+    # the ledger's sweeps and the design map are most of the notebook's time: moved down, not up
+    "zeta_sweep": ([0.08, 0.3], ZETA),
+    "free_k_n": (4, [r"{v}\s*stiffness(?:es)?"]),
+    "sweep_n": (7, [r"{v}\s*stiffness(?:es)?"]),
+    "map_n": (6, [r"{v}\s*[×x]\s*{v}", r"{v}\s*points"]),
 }
 # -- notebook 10: the designer's own choices (the load, speeds and stiffnesses are Yang et al.'s, and stay out)
 CASES["10_designer"] = {

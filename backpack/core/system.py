@@ -96,6 +96,34 @@ class Nonlinearity:
         phi = self.terms(x)
         return tuple(self._weighted(self.G[..., i, :], phi) for i in range(self.G.shape[-2]))
 
+    def rate_function(self, ndim: int) -> Callable:
+        """`rate` for states of `ndim` axes, with the coefficients fitted and the zero weights dropped once.
+
+        A solver's inner loop calls the rate four times a step; what does not depend on
+        the states is done here, not in every call. The sums are formed in `rate`'s
+        order, so both give the same floating-point values.
+        """
+        def fit(coef):
+            coef = np.asarray(coef)
+            return coef.reshape(coef.shape + (1,) * (ndim - coef.ndim))
+
+        params = tuple(fit(p) for p in self.params)
+        rows = [[(j, fit(self.G[..., i, j])) for j in range(self.G.shape[-1]) if np.any(self.G[..., i, j])]
+                for i in range(self.G.shape[-2])]
+        law, own = self.law, self._own
+
+        def rate(x) -> tuple:
+            phi = law(params, own(x))
+            out = []
+            for row in rows:
+                r = 0.0
+                for j, w in row:
+                    r = r + w * phi[j]
+                out.append(r)
+            return tuple(out)
+
+        return rate
+
     def output(self, row: int, x):
         """H phi(x) for the output of index `row` (0.0 where the terms do not enter it)."""
         return self._weighted(self.H[..., row, :], self.terms(x))

@@ -111,12 +111,13 @@ def _kernel_idle(page):
     page.wait_for_function(f"() => ({KERNEL_STATUS})() === 'idle'", timeout=KERNEL_TIMEOUT)
 
 
-def _settle(page, readout, polls=120):
-    """Wait until the kernel is idle and neither the readout nor the figure's pixels change for a second.
+def _settle(page, readout, polls=240):
+    """Wait until the kernel is idle and neither the readout nor the figure's pixels change for half a second.
 
     Slider moves reach the kernel as a stream of messages and the kernel goes
     idle between them, so one idle reading is not the end of an update; the
-    page has settled when two readings a second apart agree.
+    page has settled when two readings half a second apart agree (an update
+    takes 30-160 ms in the kernel, `make bench`'s case 5).
     """
     last = None
     for _ in range(polls):
@@ -127,7 +128,7 @@ def _settle(page, readout, polls=120):
         if last == state and state[0] == "idle" and shot["inked"] > 100_000 and shot["changed"] == 0:
             return shot
         last = state
-        page.wait_for_timeout(1000)
+        page.wait_for_timeout(500)
     raise AssertionError(f"the page never settled; last state {last}, last canvas {shot}")
 
 

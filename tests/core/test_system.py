@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from backpack import SlackSuspension, Suspension, Walker
+from backpack import CubicSuspension, SlackSuspension, Suspension, Walker
 from backpack.core.system import LinearSystem, interconnect, periodic_state
 
 
@@ -97,3 +97,18 @@ def test_periodic_state_checks_its_samples_against_its_times():
         periodic_state(system, t, np.zeros(101))
     with pytest.raises(TypeError, match="`system` must be a backpack LinearSystem"):
         periodic_state(Suspension(5.0, 60.0, 900.0), t, np.zeros(100))
+
+
+@pytest.mark.parametrize("system", [
+    Walker(70.0, 1500.0, 2e4, 5.0, np.array([10.0, 20.0, 30.0]), np.array([500.0, 900.0, 1200.0]),
+           slack=True).system("walk"),
+    SlackSuspension(5.0, np.array([10.0, 20.0]), np.array([300.0, 900.0]), law="geometric").system("trunk"),
+    CubicSuspension(3.5, 2.0, np.array([5.0, 6.0]), k3=np.array([1.0, 2.0]), c3=0.5).system("force"),
+], ids=["walker slack", "slack geometric", "cubic"])
+def test_the_solvers_rate_function_is_the_rate_to_the_last_bit(system):
+    # RK4's inner loop uses rate_function; the committed outputs were computed with rate: the two must agree exactly
+    g, shape = system.nonlinearity, system.A.shape[:-2]
+    rng = np.random.default_rng(3)
+    x = tuple(rng.normal(scale=0.2, size=shape) for _ in range(system.n_states))
+    for slow, fast in zip(g.rate(x), g.rate_function(len(shape))(x)):
+        np.testing.assert_array_equal(np.broadcast_to(fast, shape), np.broadcast_to(slow, shape))

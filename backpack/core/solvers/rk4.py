@@ -185,8 +185,10 @@ def solve_stages(problem, t, x0):
     links = [[(j, A[..., i, j]) for j in range(n) if np.any(A[..., i, j])] for i in range(n)]
     drive = [b[..., i] if np.any(b[..., i]) else None for i in range(n)]
 
+    nonlinear = g.rate_function(len(shape))
+
     def rate(x, w):
-        extra = g.rate(x)
+        extra = nonlinear(x)
         out = []
         for i in range(n):
             r = extra[i] + (drive[i] * w if drive[i] is not None else 0.0)
