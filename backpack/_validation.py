@@ -201,3 +201,12 @@ def samples(name, value):
         raise ValueError(f"`{name}` must be finite, got {arr[bad[0]].item()!r} at sample {int(bad[0])} "
                          f"({bad.size} non-finite samples in all): fill or cut the gap first")
     return arr
+
+
+def record(t, name: str, value, *, evenly_spaced: bool = False) -> tuple:
+    """``(t, samples)``: the times `t` (`times`) and the samples `name`, one per time, or ValueError."""
+    t = times(t, evenly_spaced=evenly_spaced)
+    arr = samples(name, value)
+    if arr.shape != t.shape:
+        raise ValueError(f"`{name}` must hold one sample per time of `t` ({t.size}), got {arr.size}")
+    return t, arr

@@ -83,8 +83,9 @@ def test_make_figures_is_quiet_and_an_override_reruns_only_its_notebooks(compend
     code, output = _make(compendium, "figures")
     assert code == 0, output
     lines = _lines(output)
-    # one line per notebook, its name and time, then what figures/ got; nothing else
-    assert [re.sub(r"\s+[0-9.]+ s$", "", line) for line in lines[:2]] == ["01_a", "02_b"], output
+    # one line per notebook, its name and time, as each ends (they run in parallel), then what figures/ got;
+    # nothing else
+    assert sorted(re.sub(r"\s+[0-9.]+ s$", "", line) for line in lines[:2]) == ["01_a", "02_b"], output
     assert lines[2:] == ["figures/: 2 of 2 files changed"], output
     for noise in ("warn", "WARN", "ERROR", "KeyboardInterrupt", ".tmp", "Unable to parse", "papermill"):
         assert noise not in output, output

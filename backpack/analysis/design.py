@@ -61,7 +61,7 @@ from ..core.walker import Walker
 from ..inputs.gait import step_frequency
 from .energetics import StrideCycle, stride_gait, steady_walk, stride_cycle
 from .validity import validity
-from .walking import BODY_POINTS, body_points
+from .walking import body_grid
 
 __all__ = ["FLAT_WITHIN", "OBJECTIVES", "UPSAMPLE", "YANG_SCHEDULE", "Design", "design", "main", "plot_design"]
 
@@ -311,10 +311,7 @@ def design(load, speeds, travel, cycle: StrideCycle | None = None, bodies: Suspe
         cycle = stride_cycle(bout.t, bout.acceleration, bout.steps.times)
     if not isinstance(cycle, StrideCycle):
         raise TypeError(f"`cycle` must be a StrideCycle, got {type(cycle).__name__}")
-    bodies = body_points() if bodies is None else bodies
-    if not isinstance(bodies, Suspension) or len(bodies.shape) != 1:
-        raise TypeError(f"`bodies` must be a 1-D grid of backpack.Suspension bodies, got {bodies!r}")
-    names = BODY_POINTS if bodies.shape[0] == len(BODY_POINTS) else tuple(str(i) for i in range(bodies.shape[0]))
+    bodies, names = body_grid(bodies)
     fs = np.asarray(step_frequency(speeds / 3.6), float).ravel()
     shape = (speeds.size, bodies.shape[0], c.size, k.size)
     value, min_tension, stroke = (np.empty(shape) for _ in range(3))

@@ -307,10 +307,7 @@ def stride_cycle(t, acceleration, step_times, samples: int = STRIDE_SAMPLES, spr
     spread : float
         Strides within this fraction of the median stride duration are kept.
     """
-    t = check.times(t)
-    a = check.samples("acceleration", acceleration)
-    if a.shape != t.shape:
-        raise ValueError(f"`acceleration` must hold one sample per time of `t` ({t.size}), got {a.size}")
+    t, a = check.record(t, "acceleration", acceleration)
     steps = check.times(step_times, name="step_times")
     samples = check.positive_int("samples", samples)
     if samples % 2 or samples < 8:
@@ -383,10 +380,7 @@ def steady_on_trunk(M, pack: Suspension, t, acceleration, step_frequency, upsamp
     """
     if not isinstance(pack, Suspension):
         raise TypeError(f"`pack` must be a backpack.Suspension, got {type(pack).__name__}")
-    t = check.times(t, evenly_spaced=True)
-    a = check.samples("acceleration", acceleration)
-    if a.shape != t.shape:
-        raise ValueError(f"`acceleration` must hold one sample per time of `t` ({t.size}), got {a.size}")
+    t, a = check.record(t, "acceleration", acceleration, evenly_spaced=True)
     f = float(check.positive("step_frequency", check.single("step_frequency", step_frequency)))
     upsample = check.positive_int("upsample", upsample)
     M = check.positive("M", M)

@@ -86,7 +86,7 @@ from ..core.walker import Walker
 from ..inputs.gait import step_frequency
 from .energetics import StrideCycle, steady_on_trunk, steady_walk, stride_gait
 from .validity import validity
-from .walking import BODY_POINTS, body_points, com_band, slack_summary
+from .walking import body_grid, com_band, slack_summary
 
 __all__ = ["ABOUT_ONE", "LEDGER", "METABOLIC_BANDS", "METABOLIC_GROUPS", "MODELS", "OPPOSITE_PHASE", "PASS_BANDS",
            "QUANTITIES", "SIZE_FACTOR", "Condition", "LedgerRow", "LedgerScores", "Record", "Score", "metabolic_passes",
@@ -248,10 +248,7 @@ class Record:
     step_frequency: float
 
     def __post_init__(self):
-        t = check.times(self.t, evenly_spaced=True)
-        a = check.samples("acceleration", self.acceleration)
-        if a.shape != t.shape:
-            raise ValueError(f"`acceleration` must hold one sample per time of `t` ({t.size}), got {a.size}")
+        t, a = check.record(self.t, "acceleration", self.acceleration, evenly_spaced=True)
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "acceleration", a)
         object.__setattr__(self, "step_frequency", float(check.positive("step_frequency", self.step_frequency)))
@@ -349,10 +346,7 @@ def run_condition(body: Suspension, t, acceleration, step_frequency, m, c, k, se
     slack_law : {"force", "geometric"}
         The slack models' law (`backpack.core.model.SlackSuspension`).
     """
-    t = check.times(t, evenly_spaced=True)
-    a = check.samples("acceleration", acceleration)
-    if a.shape != t.shape:
-        raise ValueError(f"`acceleration` must hold one sample per time of `t` ({t.size}), got {a.size}")
+    t, a = check.record(t, "acceleration", acceleration, evenly_spaced=True)
     check.choice("slack_law", slack_law, ("force", "geometric"))
     if not isinstance(body, Suspension):
         raise TypeError(f"`body` must be a backpack.Suspension (M, c_leg, k_leg), got {type(body).__name__}")
@@ -585,21 +579,18 @@ def score_ledger(rows, record: Record, zetas, k_grid, bodies: Suspension | None 
     k_grid : array_like
         Stiffnesses (N/m) tried where the source prints none.
     bodies : Suspension, optional
-        The bodies tried, a grid of shape (nb,) (default `body_points`: the published values and the
-        corners of their ranges).
+        The bodies tried, a grid of shape (nb,) (default `backpack.analysis.walking.body_points`: the
+        published values and the corners of their ranges).
     settle, substeps, travel
         As `run_condition`'s.
     """
     zetas = check.positive("zetas", zetas).ravel()
     k_grid = check.positive("k_grid", k_grid).ravel()
-    bodies = body_points() if bodies is None else bodies
-    if not isinstance(bodies, Suspension) or len(bodies.shape) != 1:
-        raise TypeError(f"`bodies` must be a 1-D grid of backpack.Suspension bodies, got {bodies!r}")
+    bodies, names = body_grid(bodies)
     if not isinstance(record, Record):
         raise TypeError(f"`record` must be a backpack.analysis.ledger.Record, got {type(record).__name__}")
     M, c_leg, k_leg = (x[:, None, None] for x in bodies.parameters())
     grid = Suspension(M, c_leg, k_leg)
-    names = BODY_POINTS if bodies.shape[0] == len(BODY_POINTS) else tuple(str(i) for i in range(bodies.shape[0]))
     body_axis = ("body", np.arange(bodies.shape[0]), lambda i: f"({names[int(i)]})")
     out = LedgerScores()
     holds_of = {}
@@ -708,7 +699,7 @@ def score_metabolic(rows, cycle: StrideCycle, zetas, k_grid, bodies: Suspension 
     k_grid : array_like
         Stiffnesses (N/m) tried where the source prints none.
     bodies : Suspension, optional
-        A 1-D grid of bodies (default `body_points`).
+        A 1-D grid of bodies (default `backpack.analysis.walking.body_points`).
     travel : float
         The largest |z| a valid design may reach, m.
 
@@ -724,10 +715,7 @@ def score_metabolic(rows, cycle: StrideCycle, zetas, k_grid, bodies: Suspension 
     travel = float(check.positive("travel", check.single("travel", travel)))
     if not isinstance(cycle, StrideCycle):
         raise TypeError(f"`cycle` must be a backpack.analysis.energetics.StrideCycle, got {type(cycle).__name__}")
-    bodies = body_points() if bodies is None else bodies
-    if not isinstance(bodies, Suspension) or len(bodies.shape) != 1:
-        raise TypeError(f"`bodies` must be a 1-D grid of backpack.Suspension bodies, got {bodies!r}")
-    names = BODY_POINTS if bodies.shape[0] == len(BODY_POINTS) else tuple(str(i) for i in range(bodies.shape[0]))
+    bodies, names = body_grid(bodies)
     body_axis = ("body", np.arange(bodies.shape[0]), lambda i: f"({names[int(i)]})")
     M, c_leg, k_leg = bodies.parameters()
     out = LedgerScores()

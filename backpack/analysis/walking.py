@@ -46,7 +46,7 @@ from ..core.trunk import SampledTrunk
 from ..core.units import G
 
 __all__ = ["BODY_POINTS", "COM_HARMONICS", "Calibration", "GRF_TOLERANCE", "PublishedValue", "SlackSummary",
-           "WALKING_BODY", "body_points", "calibrate", "com_band", "mean_power", "peak_ground_force",
+           "WALKING_BODY", "body_grid", "body_points", "calibrate", "com_band", "mean_power", "peak_ground_force",
            "published_peak_ground_force", "slack_summary", "walking_body"]
 
 
@@ -106,6 +106,19 @@ def body_points() -> Suspension:
     values += [(m, f, z) for m in ranges[0] for f in ranges[1] for z in ranges[2]]
     M, f, zeta = (np.array(x, float) for x in zip(*values))
     return walking_body(M, f, zeta)
+
+
+def body_grid(bodies: Suspension | None = None) -> tuple:
+    """The bodies a model is scored or designed over, and their names: ``(bodies, names)``.
+
+    `bodies` is a 1-D grid of `Suspension` bodies (M, c_leg, k_leg); None gives
+    `body_points`, named by `BODY_POINTS`. Another grid's bodies are named by their index.
+    """
+    bodies = body_points() if bodies is None else bodies
+    if not isinstance(bodies, Suspension) or len(bodies.shape) != 1:
+        raise TypeError(f"`bodies` must be a 1-D grid of backpack.Suspension bodies, got {bodies!r}")
+    names = BODY_POINTS if bodies.shape[0] == len(BODY_POINTS) else tuple(str(i) for i in range(bodies.shape[0]))
+    return bodies, names
 
 
 # -- the body's centre of mass and the ground force ------------------------------------------------

@@ -477,10 +477,7 @@ def periodic_state(system: LinearSystem, t, w) -> tuple:
     """
     if not isinstance(system, LinearSystem):
         raise TypeError(f"`system` must be a backpack LinearSystem, got {type(system).__name__}")
-    t = check.times(t, evenly_spaced=True)
-    w = check.samples("w", w)
-    if w.shape != t.shape:
-        raise ValueError(f"`w` must hold one sample per time of `t` ({t.size}), got {w.size}")
+    t, w = check.record(t, "w", w, evenly_spaced=True)
     fs = (t.size - 1) / (t[-1] - t[0])
     f = np.fft.rfftfreq(t.size, 1.0 / fs)[1:]
     W = np.fft.rfft(w)[1:]

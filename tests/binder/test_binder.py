@@ -12,7 +12,8 @@ frozen with; the only install step is postBuild, which installs exactly the
 pins (``--no-deps``, every pin ``==``, and the pins closed under their
 dependencies, so nothing unpinned can be resolved) and the package, editable;
 the server started from that environment opens ``/lab/tree/notebooks``, which
-lists the notebooks.
+lists the notebooks, and writes a notebook saved through it as ``make notebooks``
+writes it (the save hook of tests/tools/lab_config.py).
 """
 from __future__ import annotations
 
@@ -235,6 +236,7 @@ def test_default_url_opens_the_notebooks(image_env, app):
             listing = json.load(response)
         names = sorted(item["name"] for item in listing["content"] if item["type"] == "notebook")
         assert names == sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb")), names
+        _save_leaves_the_notebook_as_committed(base, token, repo)
     finally:
         try:
             urllib.request.urlopen(urllib.request.Request(
@@ -248,6 +250,34 @@ def test_default_url_opens_the_notebooks(image_env, app):
             os.killpg(proc.pid, 9)
             proc.wait(timeout=10)
         log.close()
+
+
+def _save_leaves_the_notebook_as_committed(base, token, repo):
+    """The explorer saved through the server, with what a session adds, is written as committed (lab_config.py)."""
+    committed = ROOT / "notebooks" / "06_explorer.ipynb"
+    notebook = json.loads(committed.read_text())
+    # what a JupyterLab session adds: cell timings, the widgets' state, random widget ids, another display name
+    notebook["metadata"]["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}, "version_major": 2,
+                                                                                      "version_minor": 0}}
+    notebook["metadata"]["kernelspec"]["display_name"] = "a session's kernel"
+    for cell in notebook["cells"]:
+        if cell["cell_type"] == "code":
+            cell["metadata"]["execution"] = {"iopub.execute_input": "2026-01-01T00:00:00.000000Z"}
+            for output in cell.get("outputs", []):
+                view = output.get("data", {}).get("application/vnd.jupyter.widget-view+json")
+                if isinstance(view, dict):
+                    view["model_id"] = secrets.token_hex(16)
+    name = "saved_in_binder.ipynb"
+    body = json.dumps({"type": "notebook", "format": "json", "content": notebook}).encode()
+    request = urllib.request.Request(f"{base}/api/contents/notebooks/{name}", data=body, method="PUT",
+                                     headers={"Authorization": f"token {token}", "Content-Type": "application/json"})
+    urllib.request.urlopen(request, timeout=30).close()
+    saved = repo / "notebooks" / name
+    try:
+        assert saved.read_bytes() == committed.read_bytes(), \
+            "a notebook saved in the Binder image is not written as committed (the save hook is not loaded)"
+    finally:
+        saved.unlink(missing_ok=True)
 
 
 class _NoRedirect(urllib.request.HTTPRedirectHandler):
