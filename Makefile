@@ -24,7 +24,7 @@ PACKAGE   := $(wildcard backpack/*.py backpack/*/*.py backpack/*/*/*.py)
 	binder-test html site-test
 
 help:
-	@echo "Quick start: make figures (about 5 min from nothing), make test (about 19 min from nothing on 2 cores), make html"
+	@echo "Quick start: make figures (about 5 min from nothing), make test (about 7 min from nothing on 2 cores), make html"
 	@echo ""
 	@echo "make env        build .venv/ from the exact pins of environment.txt (done by every target)"
 	@echo "make data       download and verify the measured trunk recording (once; then offline)"
@@ -235,13 +235,13 @@ freeze:
 # make bench-full adds the pipeline and first-run cases (they run
 # every notebook; the second builds two environments) and the identification's whole grid
 # against ground truth, 100 seeds a cell (over an hour on 2 cores).
-# the fast paths' and the design search's reports also go into docs/benchmarks.md (tests/tools/bench_page.py)
-BENCH_REPORTS := $(BUILD)/bench/fast_paths.txt $(BUILD)/bench/design_search.txt
+# the three reports also go into docs/benchmarks.md (tests/tools/bench_page.py)
+BENCH_REPORTS := $(BUILD)/bench/fast_paths.txt $(BUILD)/bench/identify_checks.txt $(BUILD)/bench/design_search.txt
 bench: $(STAMP) $(DATA)
 	@mkdir -p $(BUILD)/bench
 	@rm -f $(BENCH_REPORTS)
 	set -o pipefail; $(BIN)/python tests/benchmark.py --skip-pipeline | tee $(BUILD)/bench/fast_paths.txt
-	$(BIN)/python tests/benchmark_identify.py --checks
+	set -o pipefail; $(BIN)/python tests/benchmark_identify.py --checks | tee $(BUILD)/bench/identify_checks.txt
 	set -o pipefail; $(BIN)/python tests/benchmark_design.py | tee $(BUILD)/bench/design_search.txt
 	$(BIN)/python tests/tools/bench_page.py docs/benchmarks.md $(BENCH_REPORTS)
 

@@ -185,11 +185,6 @@ UNASSERTED_CASES = ("combined",)
 #: grid's designs at both SNRs, and the largest count that passes: at the family-wise level FAMILY_P = 1 % the
 #: count exceeds it with a binomial probability of 2 %, at 2.4 % it stays within it with 9 %
 FALSE_ALARM_RUNS, FALSE_ALARM_LIMIT = 900, 15
-#: the count above which the checks fail. The measured counts (20 of 896 under white noise, 17 of 897 under
-#: coloured, 2.2 % and 1.9 %) exceed FALSE_ALARM_LIMIT, a miss of the documented 1 % that the checks print and
-#: the documentation states; the checks fail above this ceiling, which the measured rate of 2.2 % exceeds with a
-#: binomial probability of 1 %, so that a rate that grows further is caught
-FALSE_ALARM_CEILING = 30
 
 
 class CoverageFailure(AssertionError):
@@ -286,9 +281,8 @@ def check_false_alarms(trunk, fs):
     `FALSE_ALARM_RUNS` runs each, spread evenly over the grid's designs and
     both SNRs, each a linear pack recorded with `ERRORS` (and, for the
     coloured case, `NOISE_CORNER`); more than `FALSE_ALARM_LIMIT` flagged
-    misses the documented level (printed): at the family-wise 1 % the count
-    exceeds the limit with a binomial probability of 2 %, at 2.4 % it stays
-    within it with 9 %. More than `FALSE_ALARM_CEILING` fails.
+    fails: at the family-wise 1 % the count exceeds the limit with a binomial
+    probability of 2 %, at 2.4 % it stays within it with 9 %.
 
     Returns
     -------
@@ -304,11 +298,9 @@ def check_false_alarms(trunk, fs):
         rows = np.vstack([next(results)[0] for _ in cells])[:FALSE_ALARM_RUNS]
         flagged, n = int(np.nansum(rows[:, 7])), int(np.isfinite(rows[:, 7]).sum())
         out[name] = (flagged, n)
-        if flagged > FALSE_ALARM_CEILING:
-            failed.append(f"{name} noise: {flagged} of {n} linear packs flagged, more than {FALSE_ALARM_CEILING}")
-        elif flagged > FALSE_ALARM_LIMIT:
-            print(f"check     NOT MET: {name} noise: {flagged} of {n} linear packs flagged, more than "
-                  f"{FALSE_ALARM_LIMIT} (the documented 1 %), within the ceiling {FALSE_ALARM_CEILING}", flush=True)
+        if flagged > FALSE_ALARM_LIMIT:
+            failed.append(f"{name} noise: {flagged} of {n} linear packs flagged, more than {FALSE_ALARM_LIMIT} "
+                          f"(the documented family-wise {100 * FAMILY_P:g} %)")
     if failed:
         raise CoverageFailure("false alarms: " + "; ".join(failed))
     return out

@@ -1,5 +1,6 @@
 """The benchmark page's generated blocks (tests/tools/bench_page.py)."""
 
+import re
 import sys
 from pathlib import Path
 
@@ -32,9 +33,12 @@ def test_a_block_missing_from_the_page_is_an_error(tmp_path):
     assert page.read_text() == "no blocks here\n"
 
 
-@pytest.mark.parametrize("name", ["fast_paths", "design_search"])
-def test_the_page_has_a_block_for_every_report_of_make_bench(name):
+def test_the_page_has_a_block_for_every_report_of_make_bench():
     makefile = (PAGE.parents[1] / "Makefile").read_text()
-    assert f"$(BUILD)/bench/{name}.txt" in makefile
+    (line,) = [line for line in makefile.splitlines() if line.startswith("BENCH_REPORTS :=")]
+    names = re.findall(r"\$\(BUILD\)/bench/(\w+)\.txt", line)
+    assert names == ["fast_paths", "identify_checks", "design_search"], names
     text = PAGE.read_text()
-    assert text.count(f"<!-- bench:{name}:start") == 1 and text.count(f"<!-- bench:{name}:end -->") == 1
+    for name in names:
+        assert f"tee $(BUILD)/bench/{name}.txt" in makefile, f"make bench does not save the report {name}"
+        assert text.count(f"<!-- bench:{name}:start") == 1 and text.count(f"<!-- bench:{name}:end -->") == 1, name

@@ -56,10 +56,9 @@ The family-wise false-alarm rate of the three flagged tests on a linear pack
 is at most the sum of their levels (Bonferroni), `FAMILY_P`, when the block
 t tests hold their levels; with fewer than `MIN_CHECK_BLOCKS` blocks no check
 flags (`Diagnostics.conclusive`); `diagnose` runs all of them on one fit. The
-benchmark measures the rate under white and coloured sensor noise, and the
-power against a cubic spring: the rate measured is about 2 % (20 of 896 linear
-packs under white noise, 17 of 897 under coloured), above `FAMILY_P`, so the
-block t tests do not quite hold their levels.
+benchmark measures the rate under white and coloured sensor noise
+(`tests/benchmark_identify.py`, `check_false_alarms`, which fails above the count
+that tells 1 % from 2.4 %), and the power against a cubic spring.
 
 References
 ----------
@@ -103,8 +102,12 @@ DISTORTION_P = FAMILY_P / 3
 #: Sec. VI), and a lightly damped pack on a short record fits only 3-5 blocks of its decay times
 MIN_CHECK_BLOCKS = 6
 #: the (Hann) window of the stretch's local RMS that splits a record into its low- and high-amplitude
-#: halves, s: several step periods, so that the split follows the gait's amplitude, not its cycle
-AMPLITUDE_WINDOW = 2.0
+#: halves, s: many step periods, so that the split follows the gait's amplitude, neither its cycle nor the
+#: trunk noise in the fitted stretch. That noise is in the residual too (errors in variables): a split that
+#: follows it puts more of it into one half, and the test then reads its share of the residual as another
+#: k and c. With 2 s the test flagged a linear soft pack (m 5 kg, k 300 N/m, zeta 0.2) at 10 dB in 8 of 40
+#: runs; with 6 s in none, and a cubic spring's detection (by the other tests) is unchanged
+AMPLITUDE_WINDOW = 6.0
 #: the restoring-force terms of the harmonic-distortion test, as functions of the stretch z and its rate v,
 #: with their derivatives in z and v (which carry the trunk noise into the regressor, `noise_bias`)
 DISTORTION_TERMS = {
